@@ -1,0 +1,1096 @@
+//! Structural cards: grids, coordinate systems, elements, properties, materials, rigid elements.
+//! Field layouts and defaults follow the MSC Nastran Quick Reference Guide.
+
+use crate::card;
+use crate::card::Card;
+use crate::diag::Diagnostic;
+use crate::raw::RawCard;
+#[allow(unused_imports)]
+use crate::spec::*;
+use crate::value::Value;
+
+card! {
+    /// GRID: a grid point, its location in CP and its displacement system CD.
+    Grid = "GRID" {
+        1 id: Id,
+        2 cp: OptInt,
+        3 x1: Real = 0.0,
+        4 x2: Real = 0.0,
+        5 x3: Real = 0.0,
+        6 cd: OptInt,
+        7 ps: OptDof,
+        8 seid: OptInt,
+    }
+}
+
+card! {
+    /// GRDSET: defaults for blank CP, CD, PS and SEID fields of GRID cards.
+    Grdset = "GRDSET" {
+        1 unused: Blank,
+        2 cp: OptInt,
+        6 cd: OptInt,
+        7 ps: OptDof,
+        8 seid: OptInt,
+    }
+}
+
+macro_rules! cord1 {
+    ($(#[$m:meta])* $ty:ident = $name:literal) => {
+        card! {
+            $(#[$m])*
+            /// Up to two systems per card, each defined by three grids (origin, z-axis, xz-plane).
+            $ty = $name {
+                1 cid1: Id, 2 g1a: Id, 3 g2a: Id, 4 g3a: Id,
+                5 cid2: OptId, 6 g1b: OptId, 7 g2b: OptId, 8 g3b: OptId,
+            }
+            check(card, raw, warn) {
+                let second = [card.g1b, card.g2b, card.g3b];
+                if card.cid2.is_some() && second.iter().any(Option::is_none) {
+                    return Err(raw.field_error(6, "G1B", "the second system needs three grids"));
+                }
+                if card.cid2.is_none() && second.iter().any(Option::is_some) {
+                    return Err(raw.field_error(5, "CID2", "grids given for a second system without its CID"));
+                }
+                if card.g1a == card.g2a || card.g1a == card.g3a || card.g2a == card.g3a {
+                    return Err(raw.field_error(2, "G1A", "the three grids must be distinct"));
+                }
+                Ok(())
+            }
+        }
+    };
+}
+cord1!(/// CORD1R: rectangular coordinate systems defined by three grids.
+    Cord1r = "CORD1R");
+cord1!(/// CORD1C: cylindrical coordinate systems defined by three grids.
+    Cord1c = "CORD1C");
+cord1!(/// CORD1S: spherical coordinate systems defined by three grids.
+    Cord1s = "CORD1S");
+
+macro_rules! cord2 {
+    ($(#[$m:meta])* $ty:ident = $name:literal) => {
+        card! {
+            $(#[$m])*
+            /// Point A is the origin, B lies on the z-axis and C in the xz-plane, all in system RID.
+            $ty = $name {
+                1 cid: Id, 2 rid: NonNeg = 0,
+                3 a1: Real = 0.0, 4 a2: Real = 0.0, 5 a3: Real = 0.0,
+                6 b1: Real = 0.0, 7 b2: Real = 0.0, 8 b3: Real = 0.0,
+                9 c1: Real = 0.0, 10 c2: Real = 0.0, 11 c3: Real = 0.0,
+            }
+        }
+    };
+}
+cord2!(/// CORD2R: rectangular coordinate system defined by three points.
+    Cord2r = "CORD2R");
+cord2!(/// CORD2C: cylindrical coordinate system (r, θ in degrees, z) defined by three points.
+    Cord2c = "CORD2C");
+cord2!(/// CORD2S: spherical coordinate system (r, θ, φ in degrees) defined by three points.
+    Cord2s = "CORD2S");
+
+/// OFFT of CBAR: the offset/orientation flag, three letters G/B/O (default GGG).
+pub struct Offt;
+impl FieldSpec for Offt {
+    type Out = String;
+    fn read(c: &RawCard, slot: usize, name: &str, _: Option<String>) -> Result<String, Diagnostic> {
+        let t = c.text(slot);
+        if t.is_empty() || t == "1" || t == "2" {
+            // Blank is the default; 1 and 2 are COSMIC NASTRAN's orientation flag in this field,
+            // whose meaning (vector or grid) is already carried by the X1/G0 field (warned in check).
+            return Ok("GGG".into());
+        }
+        let ok = t.len() == 3
+            && t.bytes().all(|b| matches!(b, b'G' | b'B' | b'O'))
+            && t.as_bytes()[1] != b'O';
+        if ok {
+            Ok(t.to_string())
+        } else {
+            Err(c.field_error(
+                slot,
+                name,
+                format!("expected an offset flag such as GGG or BOO, found '{t}'"),
+            ))
+        }
+    }
+    fn write(v: &String, out: &mut Vec<Value>, slot: usize) {
+        if v != "GGG" {
+            put(out, slot, Value::Char(v.clone()));
+        }
+    }
+}
+
+fn cosmic_flag_warning(raw: &RawCard, warn: &mut Vec<Diagnostic>) {
+    let t = raw.text(8);
+    if t == "1" || t == "2" {
+        warn.push(
+            raw.card_warning(format!(
+                "field 9 holds '{t}', COSMIC NASTRAN's orientation-vector flag; read as OFFT = GGG"
+            ))
+            .with_field(9, "OFFT"),
+        );
+    }
+}
+
+card! {
+    /// CBAR: simple beam element.
+    Cbar = "CBAR" {
+        1 eid: Id,
+        2 pid: Id = eid.unwrap_or(1),
+        3 ga: Id,
+        4 gb: Id,
+        5 orientation: Orient,
+        8 offt: Offt,
+        9 pa: OptDof,
+        10 pb: OptDof,
+        11 w1a: Real = 0.0, 12 w2a: Real = 0.0, 13 w3a: Real = 0.0,
+        14 w1b: Real = 0.0, 15 w2b: Real = 0.0, 16 w3b: Real = 0.0,
+    }
+    check(card, raw, warn) {
+        if card.ga == card.gb {
+            return Err(raw.field_error(4, "GB", "GA and GB must be different grids"));
+        }
+        cosmic_flag_warning(raw, warn);
+        Ok(())
+    }
+}
+
+/// Field 9 of CBEAM: OFFT (character) or BIT (real, the built-in twist).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BeamFlag {
+    Offt(String),
+    Bit(f64),
+}
+
+pub struct OfftBit;
+impl FieldSpec for OfftBit {
+    type Out = BeamFlag;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<BeamFlag>,
+    ) -> Result<BeamFlag, Diagnostic> {
+        let t = c.text(slot);
+        if let Some(x) = crate::value::parse_real(t) {
+            return Ok(BeamFlag::Bit(x));
+        }
+        Offt::read(c, slot, name, None).map(BeamFlag::Offt)
+    }
+    fn write(v: &BeamFlag, out: &mut Vec<Value>, slot: usize) {
+        match v {
+            BeamFlag::Offt(s) => Offt::write(s, out, slot),
+            BeamFlag::Bit(x) => put(out, slot, Value::Real(*x)),
+        }
+    }
+}
+
+card! {
+    /// CBEAM: beam element with warping and tapered properties.
+    Cbeam = "CBEAM" {
+        1 eid: Id,
+        2 pid: Id = eid.unwrap_or(1),
+        3 ga: Id,
+        4 gb: Id,
+        5 orientation: Orient,
+        8 offt_bit: OfftBit,
+        9 pa: OptDof,
+        10 pb: OptDof,
+        11 w1a: Real = 0.0, 12 w2a: Real = 0.0, 13 w3a: Real = 0.0,
+        14 w1b: Real = 0.0, 15 w2b: Real = 0.0, 16 w3b: Real = 0.0,
+        17 sa: OptInt,
+        18 sb: OptInt,
+    }
+    check(card, raw, warn) {
+        if card.ga == card.gb {
+            return Err(raw.field_error(4, "GB", "GA and GB must be different grids"));
+        }
+        cosmic_flag_warning(raw, warn);
+        Ok(())
+    }
+}
+
+card! {
+    /// PBAR: simple beam property.
+    Pbar = "PBAR" {
+        1 pid: Id, 2 mid: Id,
+        3 a: Real = 0.0, 4 i1: Real = 0.0, 5 i2: Real = 0.0, 6 j: Real = 0.0, 7 nsm: Real = 0.0,
+        9 c1: Real = 0.0, 10 c2: Real = 0.0, 11 d1: Real = 0.0, 12 d2: Real = 0.0,
+        13 e1: Real = 0.0, 14 e2: Real = 0.0, 15 f1: Real = 0.0, 16 f2: Real = 0.0,
+        17 k1: OptReal, 18 k2: OptReal, 19 i12: Real = 0.0,
+    }
+    check(card, raw, warn) {
+        if card.a < 0.0 {
+            return Err(raw.field_error(3, "A", "the area must be >= 0"));
+        }
+        if card.i1 < 0.0 || card.i2 < 0.0 || card.i1 * card.i2 < card.i12 * card.i12 {
+            return Err(raw.field_error(4, "I1", "I1, I2 >= 0 and I1*I2 >= I12^2 are required"));
+        }
+        Ok(())
+    }
+}
+
+/// The number of dimensions of each PBARL/PBEAML cross-section type.
+pub fn section_dims(kind: &str) -> Option<usize> {
+    Some(match kind {
+        "ROD" => 1,
+        "TUBE" | "TUBE2" | "BAR" => 2,
+        "HEXA" => 3,
+        "BOX" | "CHAN" | "CHAN1" | "CHAN2" | "T" | "T1" | "T2" | "L" | "H" | "Z" | "CROSS"
+        | "HAT" | "I1" => 4,
+        "HAT1" => 5,
+        "I" | "BOX1" => 6,
+        "DBOX" => 10,
+        _ => return None,
+    })
+}
+
+/// PBARL: simple beam property from cross-section dimensions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pbarl {
+    pub pid: i32,
+    pub mid: i32,
+    pub group: String,
+    pub kind: String,
+    pub dims: Vec<f64>,
+    pub nsm: f64,
+}
+
+impl Card for Pbarl {
+    const NAME: &'static str = "PBARL";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let pid = crate::spec::Id::read(c, 1, "PID", None)?;
+            let mid = crate::spec::Id::read(c, 2, "MID", None)?;
+            let group = crate::spec::Char::read(c, 3, "GROUP", Some("MSCBML0".into()))?;
+            let kind = crate::spec::Char::read(c, 4, "TYPE", None)?;
+            let n = section_dims(&kind).ok_or_else(|| {
+                c.field_error(4, "TYPE", format!("unknown cross-section type '{kind}'"))
+            })?;
+            let mut dims = Vec::with_capacity(n);
+            for i in 0..n {
+                let d = c.opt_real(9 + i, &format!("DIM{}", i + 1))?;
+                let d = c.required(9 + i, &format!("DIM{}", i + 1), d, "the dimension")?;
+                if d < 0.0 {
+                    return Err(c.field_error(
+                        9 + i,
+                        &format!("DIM{}", i + 1),
+                        "dimensions must be >= 0",
+                    ));
+                }
+                dims.push(d);
+            }
+            let nsm = c.opt_real(9 + n, "NSM")?.unwrap_or(0.0);
+            Ok(Pbarl {
+                pid,
+                mid,
+                group,
+                kind,
+                dims,
+                nsm,
+            })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = Vec::new();
+        put(&mut out, 1, Value::Int(self.pid.into()));
+        put(&mut out, 2, Value::Int(self.mid.into()));
+        put(&mut out, 3, Value::Char(self.group.clone()));
+        put(&mut out, 4, Value::Char(self.kind.clone()));
+        put(&mut out, 8, Value::Blank);
+        out.extend(self.dims.iter().map(|&d| Value::Real(d)));
+        out.push(Value::Real(self.nsm));
+        out
+    }
+}
+
+/// One station of a PBEAM: end A (x/xb = 0), an intermediate station, or end B (x/xb = 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamStation {
+    /// Stress output request: YES, YESA or NO (end A: None).
+    pub so: Option<String>,
+    pub x_xb: f64,
+    pub a: f64,
+    pub i1: f64,
+    pub i2: f64,
+    pub i12: f64,
+    pub j: f64,
+    pub nsm: f64,
+    /// Stress recovery points C1, C2, D1, D2, E1, E2, F1, F2.
+    pub cdef: [f64; 8],
+}
+
+/// PBEAM: beam property, possibly tapered (ends A and B and up to 9 intermediate stations).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pbeam {
+    pub pid: i32,
+    pub mid: i32,
+    /// Station 0 is end A; the last is end B (a copy of end A when none was given).
+    pub stations: Vec<BeamStation>,
+    pub k1: f64,
+    pub k2: f64,
+    pub s1: f64,
+    pub s2: f64,
+    pub nsi_a: f64,
+    pub nsi_b: f64,
+    pub cw_a: f64,
+    pub cw_b: f64,
+    pub m1a: f64,
+    pub m2a: f64,
+    pub m1b: f64,
+    pub m2b: f64,
+    pub n1a: f64,
+    pub n2a: f64,
+    pub n1b: f64,
+    pub n2b: f64,
+}
+
+impl Card for Pbeam {
+    const NAME: &'static str = "PBEAM";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        pbeam(c).map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let r = Value::Real;
+        let mut out = vec![Value::Int(self.pid.into()), Value::Int(self.mid.into())];
+        let a = &self.stations[0];
+        out.extend([a.a, a.i1, a.i2, a.i12, a.j, a.nsm].map(r));
+        out.extend(a.cdef.map(r));
+        for s in &self.stations[1..] {
+            let so = s.so.clone().unwrap_or_else(|| "YESA".into());
+            out.push(Value::Char(so.clone()));
+            out.extend([s.x_xb, s.a, s.i1, s.i2, s.i12, s.j, s.nsm].map(r));
+            if so == "YES" {
+                out.extend(s.cdef.map(r));
+            }
+        }
+        out.extend(
+            [
+                self.k1, self.k2, self.s1, self.s2, self.nsi_a, self.nsi_b, self.cw_a, self.cw_b,
+            ]
+            .map(r),
+        );
+        out.extend(
+            [
+                self.m1a, self.m2a, self.m1b, self.m2b, self.n1a, self.n2a, self.n1b, self.n2b,
+            ]
+            .map(r),
+        );
+        out
+    }
+}
+
+fn pbeam(c: &RawCard) -> Result<Pbeam, Diagnostic> {
+    let re = |s: usize, n: &str, d: f64| c.opt_real(s, n).map(|v| v.unwrap_or(d));
+    let pid = crate::spec::Id::read(c, 1, "PID", None)?;
+    let mid = crate::spec::Id::read(c, 2, "MID", None)?;
+    let nlines = c.len().div_ceil(8).max(1);
+    let line_is_station = |l: usize| crate::value::is_char(c.text(l * 8 + 1));
+    // Lines after the first: [C/D/E/F of end A] [stations: SO X/XB ... (+ C/D/E/F when SO = YES)] [K1 line] [M1 line].
+    let mut cdef_a = [0.0; 8];
+    let mut line = 1;
+    let first_station = (1..nlines).find(|&l| line_is_station(l));
+    let has_cdef_a = match first_station {
+        Some(l) => l == 2,
+        None => nlines - 1 == 3,
+    };
+    if first_station.is_some_and(|l| l > 2) {
+        return Err(
+            c.card_error("only one line (C1..F2 of end A) may come before the first station")
+        );
+    }
+    if has_cdef_a {
+        for (i, v) in cdef_a.iter_mut().enumerate() {
+            *v = re(9 + i, "C1(A)", 0.0)?;
+        }
+        line = 2;
+    }
+    let end_a = BeamStation {
+        so: None,
+        x_xb: 0.0,
+        a: re(3, "A(A)", 0.0)?,
+        i1: re(4, "I1(A)", 0.0)?,
+        i2: re(5, "I2(A)", 0.0)?,
+        i12: re(6, "I12(A)", 0.0)?,
+        j: re(7, "J(A)", 0.0)?,
+        nsm: re(8, "NSM(A)", 0.0)?,
+        cdef: cdef_a,
+    };
+    let mut stations = vec![end_a];
+    while line < nlines && line_is_station(line) {
+        let b = line * 8;
+        let so = c.text(b + 1).to_string();
+        if !matches!(so.as_str(), "YES" | "YESA" | "NO") {
+            return Err(c.field_error(
+                b + 1,
+                "SO",
+                format!("expected YES, YESA or NO, found '{so}'"),
+            ));
+        }
+        let prev = stations.last().expect("end A").clone();
+        let x_xb = c.required(b + 2, "X/XB", c.opt_real(b + 2, "X/XB")?, "X/XB")?;
+        if x_xb <= prev.x_xb || x_xb > 1.0 {
+            return Err(c.field_error(
+                b + 2,
+                "X/XB",
+                format!("stations must increase up to 1.0, found {x_xb}"),
+            ));
+        }
+        // Blank properties take end A's values.
+        let mut st = BeamStation {
+            so: Some(so.clone()),
+            x_xb,
+            a: re(b + 3, "A", stations[0].a)?,
+            i1: re(b + 4, "I1", stations[0].i1)?,
+            i2: re(b + 5, "I2", stations[0].i2)?,
+            i12: re(b + 6, "I12", stations[0].i12)?,
+            j: re(b + 7, "J", stations[0].j)?,
+            nsm: re(b + 8, "NSM", stations[0].nsm)?,
+            cdef: [0.0; 8],
+        };
+        line += 1;
+        if so == "YES" && line < nlines && !line_is_station(line) {
+            for (i, v) in st.cdef.iter_mut().enumerate() {
+                *v = re(line * 8 + 1 + i, "C1", 0.0)?;
+            }
+            line += 1;
+        }
+        stations.push(st);
+        if stations.len() > 11 {
+            return Err(c.card_error("at most 9 intermediate stations are allowed"));
+        }
+    }
+    if stations.last().is_none_or(|s| s.x_xb != 1.0) {
+        if stations.len() > 1 {
+            return Err(c.card_error("the last station must be end B (X/XB = 1.0)"));
+        }
+        let mut b = stations[0].clone();
+        b.x_xb = 1.0;
+        b.so = Some("YESA".into());
+        stations.push(b);
+    }
+    let t1 = line * 8;
+    let t2 = (line + 1) * 8;
+    if line + 2 < nlines && (line + 2..nlines).any(|l| !c.is_blank(l * 8 + 1)) {
+        return Err(c.card_error("unexpected continuation lines after the K1 and M1 lines"));
+    }
+    let nsi_a = re(t1 + 5, "NSI(A)", 0.0)?;
+    let cw_a = re(t1 + 7, "CW(A)", 0.0)?;
+    let m1a = re(t2 + 1, "M1(A)", 0.0)?;
+    let m2a = re(t2 + 2, "M2(A)", 0.0)?;
+    let n1a = re(t2 + 5, "N1(A)", 0.0)?;
+    let n2a = re(t2 + 6, "N2(A)", 0.0)?;
+    Ok(Pbeam {
+        pid,
+        mid,
+        stations,
+        k1: re(t1 + 1, "K1", 1.0)?,
+        k2: re(t1 + 2, "K2", 1.0)?,
+        s1: re(t1 + 3, "S1", 0.0)?,
+        s2: re(t1 + 4, "S2", 0.0)?,
+        nsi_a,
+        nsi_b: re(t1 + 6, "NSI(B)", nsi_a)?,
+        cw_a,
+        cw_b: re(t1 + 8, "CW(B)", cw_a)?,
+        m1a,
+        m2a,
+        m1b: re(t2 + 3, "M1(B)", m1a)?,
+        m2b: re(t2 + 4, "M2(B)", m2a)?,
+        n1a,
+        n2a,
+        n1b: re(t2 + 7, "N1(B)", n1a)?,
+        n2b: re(t2 + 8, "N2(B)", n2a)?,
+    })
+}
+
+card! {
+    /// CROD: tension-compression-torsion element.
+    Crod = "CROD" { 1 eid: Id, 2 pid: Id = eid.unwrap_or(1), 3 g1: Id, 4 g2: Id }
+    check(card, raw, warn) {
+        if card.g1 == card.g2 { return Err(raw.field_error(4, "G2", "G1 and G2 must be different grids")); }
+        Ok(())
+    }
+}
+
+card! {
+    /// PROD: rod property.
+    Prod = "PROD" { 1 pid: Id, 2 mid: Id, 3 a: Real, 4 j: Real = 0.0, 5 c: Real = 0.0, 6 nsm: Real = 0.0 }
+}
+
+card! {
+    /// CONROD: rod element with its properties.
+    Conrod = "CONROD" {
+        1 eid: Id, 2 g1: Id, 3 g2: Id, 4 mid: Id, 5 a: Real, 6 j: Real = 0.0, 7 c: Real = 0.0, 8 nsm: Real = 0.0,
+    }
+    check(card, raw, warn) {
+        if card.g1 == card.g2 { return Err(raw.field_error(3, "G2", "G1 and G2 must be different grids")); }
+        Ok(())
+    }
+}
+
+card! {
+    /// CQUAD4: quadrilateral plate element.
+    Cquad4 = "CQUAD4" {
+        1 eid: Id, 2 pid: Id = eid.unwrap_or(1),
+        3 g1: Id, 4 g2: Id, 5 g3: Id, 6 g4: Id,
+        7 theta_mcid: ThetaMcid,
+        8 zoffs: OptReal,
+        11 tflag: Int = 0,
+        12 t1: OptReal, 13 t2: OptReal, 14 t3: OptReal, 15 t4: OptReal,
+    }
+    check(card, raw, warn) {
+        let g = [card.g1, card.g2, card.g3, card.g4];
+        for i in 0..4 {
+            for j in i + 1..4 {
+                if g[i] == g[j] {
+                    return Err(raw.field_error(3 + j, &format!("G{}", j + 1), format!("grid {} appears twice", g[j])));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+card! {
+    /// CTRIA3: triangular plate element.
+    Ctria3 = "CTRIA3" {
+        1 eid: Id, 2 pid: Id = eid.unwrap_or(1),
+        3 g1: Id, 4 g2: Id, 5 g3: Id,
+        6 theta_mcid: ThetaMcid,
+        7 zoffs: OptReal,
+        11 tflag: Int = 0,
+        12 t1: OptReal, 13 t2: OptReal, 14 t3: OptReal,
+    }
+    check(card, raw, warn) {
+        if card.g1 == card.g2 || card.g1 == card.g3 || card.g2 == card.g3 {
+            return Err(raw.field_error(3, "G1", "the three grids must be distinct"));
+        }
+        Ok(())
+    }
+}
+
+card! {
+    /// PSHELL: shell property (membrane MID1, bending MID2, transverse shear MID3, coupling MID4).
+    Pshell = "PSHELL" {
+        1 pid: Id, 2 mid1: OptInt, 3 t: OptReal, 4 mid2: OptInt,
+        5 bmir: Real = 1.0, 6 mid3: OptInt, 7 tst: Real = 0.833333, 8 nsm: Real = 0.0,
+        9 z1: OptReal, 10 z2: OptReal, 11 mid4: OptInt,
+    }
+    check(card, raw, warn) {
+        if card.mid1.is_none() && card.mid2.is_none() && card.mid3.is_none() {
+            return Err(raw.card_error("at least one of MID1, MID2 and MID3 is required"));
+        }
+        if card.mid2.is_some_and(|m| m > 0) && card.t.is_none() {
+            return Err(raw.field_error(3, "T", "the thickness is required with a bending material MID2"));
+        }
+        Ok(())
+    }
+}
+
+/// One ply of a PCOMP.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ply {
+    pub mid: i32,
+    pub t: f64,
+    pub theta: f64,
+    pub sout: String,
+}
+
+/// PCOMP: layered composite shell property.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pcomp {
+    pub pid: i32,
+    pub z0: Option<f64>,
+    pub nsm: f64,
+    pub sb: Option<f64>,
+    pub ft: Option<String>,
+    pub tref: f64,
+    pub ge: f64,
+    pub lam: Option<String>,
+    pub plies: Vec<Ply>,
+}
+
+impl Card for Pcomp {
+    const NAME: &'static str = "PCOMP";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let mut plies: Vec<Ply> = Vec::new();
+            let last = c.last_nonblank();
+            let mut s = 9;
+            while s <= last {
+                let prev = plies.last();
+                let mid = c.opt_int(s, "MID")?.or(prev.map(|p| p.mid));
+                let t = c.opt_real(s + 1, "T")?.or(prev.map(|p| p.t));
+                let mid = c.required(s, "MID", mid, "the material of the first ply")?;
+                let t = c.required(s + 1, "T", t, "the thickness of the first ply")?;
+                if t <= 0.0 {
+                    return Err(c.field_error(s + 1, "T", "ply thickness must be > 0"));
+                }
+                plies.push(Ply {
+                    mid,
+                    t,
+                    theta: c.opt_real(s + 2, "THETA")?.unwrap_or(0.0),
+                    sout: c.opt_char(s + 3, "SOUT")?.unwrap_or_else(|| "NO".into()),
+                });
+                s += 4;
+            }
+            if plies.is_empty() {
+                return Err(c.card_error("at least one ply is required"));
+            }
+            Ok(Pcomp {
+                pid: crate::spec::Id::read(c, 1, "PID", None)?,
+                z0: c.opt_real(2, "Z0")?,
+                nsm: c.opt_real(3, "NSM")?.unwrap_or(0.0),
+                sb: c.opt_real(4, "SB")?,
+                ft: c.opt_char(5, "FT")?,
+                tref: c.opt_real(6, "TREF")?.unwrap_or(0.0),
+                ge: c.opt_real(7, "GE")?.unwrap_or(0.0),
+                lam: c.opt_char(8, "LAM")?,
+                plies,
+            })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let opt_r = |x: Option<f64>| x.map_or(Value::Blank, Value::Real);
+        let opt_c = |x: &Option<String>| x.clone().map_or(Value::Blank, Value::Char);
+        let mut out = vec![
+            Value::Int(self.pid.into()),
+            opt_r(self.z0),
+            Value::Real(self.nsm),
+            opt_r(self.sb),
+            opt_c(&self.ft),
+            Value::Real(self.tref),
+            Value::Real(self.ge),
+            opt_c(&self.lam),
+        ];
+        for p in &self.plies {
+            out.extend([
+                Value::Int(p.mid.into()),
+                Value::Real(p.t),
+                Value::Real(p.theta),
+                Value::Char(p.sout.clone()),
+            ]);
+        }
+        out
+    }
+}
+
+card! {
+    /// MAT1: isotropic material. Two of E, G, NU determine the third (Nastran's rules, applied in the model).
+    Mat1 = "MAT1" {
+        1 mid: Id, 2 e: OptReal, 3 g: OptReal, 4 nu: OptReal,
+        5 rho: Real = 0.0, 6 a: Real = 0.0, 7 tref: Real = 0.0, 8 ge: Real = 0.0,
+        9 st: OptReal, 10 sc: OptReal, 11 ss: OptReal, 12 mcsid: OptInt,
+    }
+    check(card, raw, warn) {
+        if card.e.is_none() && card.g.is_none() {
+            return Err(raw.field_error(2, "E", "E and G may not both be blank"));
+        }
+        if let Some(nu) = card.nu {
+            if !(-1.0..0.5).contains(&nu) {
+                return Err(raw.field_error(4, "NU", format!("Poisson's ratio must be in [-1, 0.5), found {nu}")));
+            }
+        }
+        if card.e.is_some_and(|e| e < 0.0) || card.g.is_some_and(|g| g < 0.0) {
+            return Err(raw.field_error(2, "E", "E and G must be >= 0"));
+        }
+        Ok(())
+    }
+}
+
+card! {
+    /// MAT2: anisotropic material for shells (the 3×3 matrix G).
+    Mat2 = "MAT2" {
+        1 mid: Id, 2 g11: Real = 0.0, 3 g12: Real = 0.0, 4 g13: Real = 0.0,
+        5 g22: Real = 0.0, 6 g23: Real = 0.0, 7 g33: Real = 0.0, 8 rho: Real = 0.0,
+        9 a1: Real = 0.0, 10 a2: Real = 0.0, 11 a3: Real = 0.0, 12 tref: Real = 0.0, 13 ge: Real = 0.0,
+        14 st: OptReal, 15 sc: OptReal, 16 ss: OptReal,
+        17 mcsid: OptInt,
+    }
+}
+
+card! {
+    /// MAT8: orthotropic material for shells.
+    Mat8 = "MAT8" {
+        1 mid: Id, 2 e1: Real, 3 e2: Real, 4 nu12: Real, 5 g12: Real = 0.0,
+        6 g1z: Real = 1.0e8, 7 g2z: Real = 1.0e8, 8 rho: Real = 0.0,
+        9 a1: Real = 0.0, 10 a2: Real = 0.0, 11 tref: Real = 0.0,
+        12 xt: OptReal, 13 xc: OptReal, 14 yt: OptReal, 15 yc: OptReal, 16 s: OptReal,
+        17 ge: Real = 0.0, 18 f12: OptReal, 19 strn: OptReal,
+    }
+    check(card, raw, warn) {
+        if card.e1 <= 0.0 { return Err(raw.field_error(2, "E1", "E1 must be > 0")); }
+        if card.e2 <= 0.0 { return Err(raw.field_error(3, "E2", "E2 must be > 0")); }
+        Ok(())
+    }
+}
+
+fn check_scalar_ends(
+    raw: &RawCard,
+    g: [Option<i32>; 2],
+    c: [Option<Dofs>; 2],
+) -> Result<(), Diagnostic> {
+    for (k, (gi, ci)) in g.iter().zip(c).enumerate() {
+        let slot = 3 + 2 * k;
+        if gi.is_some_and(|x| x < 0) {
+            return Err(raw.field_error(
+                slot,
+                &format!("G{}", k + 1),
+                "expected a grid or scalar point ID >= 0",
+            ));
+        }
+        if let Some(d) = ci {
+            if d.components().count() != 1 {
+                return Err(raw.field_error(
+                    slot + 1,
+                    &format!("C{}", k + 1),
+                    "expected one component number",
+                ));
+            }
+        }
+    }
+    if g.iter().all(|x| x.unwrap_or(0) == 0) {
+        return Err(raw.field_error(3, "G1", "at least one of G1 and G2 must be given"));
+    }
+    if g[0].is_some() && g[0] == g[1] && c[0] == c[1] {
+        return Err(raw.field_error(5, "G2", "both ends are the same degree of freedom"));
+    }
+    Ok(())
+}
+
+card! {
+    /// CELAS1: scalar spring referring to a PELAS.
+    Celas1 = "CELAS1" { 1 eid: Id, 2 pid: Id = eid.unwrap_or(1), 3 g1: OptInt, 4 c1: OptDof, 5 g2: OptInt, 6 c2: OptDof }
+    check(card, raw, warn) { check_scalar_ends(raw, [card.g1, card.g2], [card.c1, card.c2]) }
+}
+
+card! {
+    /// CELAS2: scalar spring with its stiffness.
+    Celas2 = "CELAS2" {
+        1 eid: Id, 2 k: Real, 3 g1: OptInt, 4 c1: OptDof, 5 g2: OptInt, 6 c2: OptDof, 7 ge: Real = 0.0, 8 s: Real = 0.0,
+    }
+    check(card, raw, warn) { check_scalar_ends(raw, [card.g1, card.g2], [card.c1, card.c2]) }
+}
+
+card! {
+    /// PELAS: scalar spring property (one or two properties per card).
+    Pelas = "PELAS" {
+        1 pid1: Id, 2 k1: Real, 3 ge1: Real = 0.0, 4 s1: Real = 0.0,
+        5 pid2: OptId, 6 k2: OptReal, 7 ge2: OptReal, 8 s2: OptReal,
+    }
+    check(card, raw, warn) {
+        if card.pid2.is_some() != card.k2.is_some() {
+            return Err(raw.field_error(6, "K2", "the second property needs both PID2 and K2"));
+        }
+        Ok(())
+    }
+}
+
+card! {
+    /// CMASS1: scalar mass referring to a PMASS.
+    Cmass1 = "CMASS1" { 1 eid: Id, 2 pid: Id = eid.unwrap_or(1), 3 g1: OptInt, 4 c1: OptDof, 5 g2: OptInt, 6 c2: OptDof }
+    check(card, raw, warn) { check_scalar_ends(raw, [card.g1, card.g2], [card.c1, card.c2]) }
+}
+
+card! {
+    /// CMASS2: scalar mass with its value.
+    Cmass2 = "CMASS2" { 1 eid: Id, 2 m: Real, 3 g1: OptInt, 4 c1: OptDof, 5 g2: OptInt, 6 c2: OptDof }
+    check(card, raw, warn) { check_scalar_ends(raw, [card.g1, card.g2], [card.c1, card.c2]) }
+}
+
+card! {
+    /// PMASS: scalar mass property (up to four per card).
+    Pmass = "PMASS" {
+        1 pid1: Id, 2 m1: Real, 3 pid2: OptId, 4 m2: OptReal, 5 pid3: OptId, 6 m3: OptReal, 7 pid4: OptId, 8 m4: OptReal,
+    }
+}
+
+/// CONM1: concentrated 6×6 mass matrix (lower triangle M11, M21, M22, …, M66) in system CID.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Conm1 {
+    pub eid: i32,
+    pub g: i32,
+    pub cid: i32,
+    pub m: [f64; 21],
+}
+
+impl Card for Conm1 {
+    const NAME: &'static str = "CONM1";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let mut m = [0.0; 21];
+            for (i, v) in m.iter_mut().enumerate() {
+                *v = c.opt_real(4 + i, "Mij")?.unwrap_or(0.0);
+            }
+            Ok(Conm1 {
+                eid: crate::spec::Id::read(c, 1, "EID", None)?,
+                g: crate::spec::Id::read(c, 2, "G", None)?,
+                cid: crate::spec::NonNeg::read(c, 3, "CID", Some(0))?,
+                m,
+            })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![
+            Value::Int(self.eid.into()),
+            Value::Int(self.g.into()),
+            Value::Int(self.cid.into()),
+        ];
+        out.extend(self.m.map(Value::Real));
+        out
+    }
+}
+
+card! {
+    /// CONM2: concentrated mass with CG offset and inertia, in system CID (-1: offsets in basic).
+    Conm2 = "CONM2" {
+        1 eid: Id, 2 g: Id, 3 cid: Int = 0, 4 m: Real = 0.0,
+        5 x1: Real = 0.0, 6 x2: Real = 0.0, 7 x3: Real = 0.0,
+        9 i11: Real = 0.0, 10 i21: Real = 0.0, 11 i22: Real = 0.0, 12 i31: Real = 0.0, 13 i32: Real = 0.0, 14 i33: Real = 0.0,
+    }
+    check(card, raw, warn) {
+        if card.cid < -1 { return Err(raw.field_error(3, "CID", "expected -1 or a coordinate system ID >= 0")); }
+        Ok(())
+    }
+}
+
+/// RBE2: rigid element; the GM grids follow the independent grid GN in components CM.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rbe2 {
+    pub eid: i32,
+    pub gn: i32,
+    pub cm: Dofs,
+    pub gm: Vec<i32>,
+    pub alpha: f64,
+    pub tref: f64,
+}
+
+impl Card for Rbe2 {
+    const NAME: &'static str = "RBE2";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            // The grid list ends at the first real: ALPHA, then TREF.
+            let last = c.last_nonblank();
+            let end = (4..=last).find(|&s| crate::value::parse_real(c.text(s)).is_some());
+            let mut gm = Vec::new();
+            let mut thru_card = c.clone();
+            if let Some(e) = end {
+                thru_card.truncate(e - 1);
+            }
+            gm.extend(read_id_list(&thru_card, 4, "GM", true)?);
+            let (alpha, tref) = match end {
+                Some(e) => (
+                    c.opt_real(e, "ALPHA")?.unwrap_or(0.0),
+                    c.opt_real(e + 1, "TREF")?.unwrap_or(0.0),
+                ),
+                None => (0.0, 0.0),
+            };
+            if gm.is_empty() {
+                return Err(c.field_error(4, "GM1", "at least one dependent grid is required"));
+            }
+            let gn = crate::spec::Id::read(c, 2, "GN", None)?;
+            if let Some(p) = gm.iter().position(|&g| g == gn) {
+                return Err(c.field_error(
+                    4 + p,
+                    "GM",
+                    format!("grid {gn} is both independent and dependent"),
+                ));
+            }
+            Ok(Rbe2 {
+                eid: crate::spec::Id::read(c, 1, "EID", None)?,
+                gn,
+                cm: crate::spec::Dof::read(c, 3, "CM", None)?,
+                gm,
+                alpha,
+                tref,
+            })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![
+            Value::Int(self.eid.into()),
+            Value::Int(self.gn.into()),
+            Value::Int(self.cm.to_int()),
+        ];
+        crate::spec::push_ids(&mut out, &self.gm);
+        if self.alpha != 0.0 || self.tref != 0.0 {
+            out.extend([Value::Real(self.alpha), Value::Real(self.tref)]);
+        }
+        out
+    }
+}
+
+/// One weight group of an RBE3: weight, components and the grids they apply to.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rbe3Group {
+    pub wt: f64,
+    pub c: Dofs,
+    pub grids: Vec<i32>,
+}
+
+/// RBE3: interpolation element; the reference grid moves as the weighted average of the groups.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rbe3 {
+    pub eid: i32,
+    pub refgrid: i32,
+    pub refc: Dofs,
+    pub groups: Vec<Rbe3Group>,
+    /// UM: extra dependent (grid, components).
+    pub um: Vec<(i32, Dofs)>,
+    pub alpha: f64,
+    pub tref: f64,
+}
+
+impl Card for Rbe3 {
+    const NAME: &'static str = "RBE3";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        rbe3(c).map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![
+            Value::Int(self.eid.into()),
+            Value::Blank,
+            Value::Int(self.refgrid.into()),
+            Value::Int(self.refc.to_int()),
+        ];
+        for g in &self.groups {
+            out.extend([Value::Real(g.wt), Value::Int(g.c.to_int())]);
+            crate::spec::push_ids(&mut out, &g.grids);
+        }
+        if !self.um.is_empty() {
+            // UM starts field 2 of a new line.
+            while out.len() % 8 != 0 {
+                out.push(Value::Blank);
+            }
+            out.push(Value::Char("UM".into()));
+            for (i, (g, cm)) in self.um.iter().enumerate() {
+                if i > 0 && i % 3 == 0 {
+                    out.push(Value::Blank);
+                    out.push(Value::Blank);
+                }
+                out.extend([Value::Int((*g).into()), Value::Int(cm.to_int())]);
+            }
+        }
+        if self.alpha != 0.0 || self.tref != 0.0 {
+            while out.len() % 8 != 0 {
+                out.push(Value::Blank);
+            }
+            out.extend([
+                Value::Char("ALPHA".into()),
+                Value::Real(self.alpha),
+                Value::Real(self.tref),
+            ]);
+        }
+        out
+    }
+}
+
+fn rbe3(c: &RawCard) -> Result<Rbe3, Diagnostic> {
+    let eid = crate::spec::Id::read(c, 1, "EID", None)?;
+    crate::spec::Blank::read(c, 2, "blank", None)?;
+    let refgrid = crate::spec::Id::read(c, 3, "REFGRID", None)?;
+    let refc = crate::spec::Dof::read(c, 4, "REFC", None)?;
+    let last = c.last_nonblank();
+    let mut groups: Vec<Rbe3Group> = Vec::new();
+    let mut um = Vec::new();
+    let (mut alpha, mut tref) = (0.0, 0.0);
+    let mut s = 5;
+    while s <= last {
+        let t = c.text(s);
+        if t.is_empty() {
+            s += 1;
+            continue;
+        }
+        if t == "UM" {
+            s += 1;
+            while s <= last {
+                let t = c.text(s);
+                if t == "ALPHA" {
+                    break;
+                }
+                if t.is_empty() {
+                    s += 1;
+                    continue;
+                }
+                let g = crate::spec::Id::read(c, s, "GM", None)?;
+                let cm = crate::spec::Dof::read(c, s + 1, "CM", None)?;
+                um.push((g, cm));
+                s += 2;
+            }
+            continue;
+        }
+        if t == "ALPHA" {
+            alpha = c.opt_real(s + 1, "ALPHA")?.unwrap_or(0.0);
+            tref = c.opt_real(s + 2, "TREF")?.unwrap_or(0.0);
+            s += 3;
+            continue;
+        }
+        // A weight group: WTi (real), Ci, then grids until the next real or keyword.
+        let wt = match c.opt_real(s, "WT")? {
+            Some(w) if crate::value::parse_real(t).is_some() => w,
+            _ => {
+                return Err(c.field_error(s, "WT", format!("expected a real weight, found '{t}'")))
+            }
+        };
+        let cdofs = crate::spec::Dof::read(c, s + 1, "C", None)?;
+        s += 2;
+        let mut grids = Vec::new();
+        while s <= last {
+            let t = c.text(s);
+            if t.is_empty() {
+                s += 1;
+                continue;
+            }
+            if crate::value::parse_int(t).is_none() {
+                break;
+            }
+            grids.push(crate::spec::Id::read(c, s, "G", None)?);
+            s += 1;
+        }
+        if grids.is_empty() {
+            return Err(c.field_error(s, "G", "a weight group needs at least one grid"));
+        }
+        groups.push(Rbe3Group {
+            wt,
+            c: cdofs,
+            grids,
+        });
+    }
+    if groups.is_empty() {
+        return Err(c.field_error(5, "WT1", "at least one weight group is required"));
+    }
+    Ok(Rbe3 {
+        eid,
+        refgrid,
+        refc,
+        groups,
+        um,
+        alpha,
+        tref,
+    })
+}
+
+card! {
+    /// RBAR: rigid bar; CNA/CNB independent, CMA/CMB dependent components (blank: all of GB dependent).
+    Rbar = "RBAR" {
+        1 eid: Id, 2 ga: Id, 3 gb: Id, 4 cna: OptDof, 5 cnb: OptDof, 6 cma: OptDof, 7 cmb: OptDof, 8 alpha: Real = 0.0,
+    }
+    check(card, raw, warn) {
+        if card.ga == card.gb { return Err(raw.field_error(3, "GB", "GA and GB must be different grids")); }
+        Ok(())
+    }
+}
+
+impl Rbar {
+    /// The independent and dependent components at GA and GB with Nastran's defaults
+    /// (CNA = 123456 and all of GB dependent when all four are blank).
+    pub fn components(&self) -> ([Dofs; 2], [Dofs; 2]) {
+        if self.cna.is_none() && self.cnb.is_none() && self.cma.is_none() && self.cmb.is_none() {
+            return ([Dofs::ALL, Dofs(0)], [Dofs(0), Dofs::ALL]);
+        }
+        let d = |x: Option<Dofs>| x.unwrap_or_default();
+        ([d(self.cna), d(self.cnb)], [d(self.cma), d(self.cmb)])
+    }
+}

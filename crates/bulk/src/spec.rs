@@ -1,0 +1,523 @@
+//! Field specifications: how one field is read (with its Nastran default and range check) and written.
+//!
+//! Each spec is a zero-sized type; [`FieldSpec::Out`] is what the typed card stores.
+
+use crate::diag::Diagnostic;
+use crate::raw::RawCard;
+use crate::value::Value;
+use serde::Serialize;
+use std::fmt;
+
+pub trait FieldSpec {
+    type Out: Clone + PartialEq + fmt::Debug;
+    /// Reads the field in `slot`; `default` is the value for a blank field (`None`: the field is required).
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        default: Option<Self::Out>,
+    ) -> Result<Self::Out, Diagnostic>;
+    /// Writes the value into `out` at `slot` (1-based).
+    fn write(v: &Self::Out, out: &mut Vec<Value>, slot: usize);
+}
+
+pub(crate) fn put(out: &mut Vec<Value>, slot: usize, v: Value) {
+    if out.len() < slot {
+        out.resize(slot, Value::Blank);
+    }
+    out[slot - 1] = v;
+}
+
+fn need<T>(
+    c: &RawCard,
+    slot: usize,
+    name: &str,
+    v: Option<T>,
+    default: Option<T>,
+    what: &str,
+) -> Result<T, Diagnostic> {
+    match v.or(default) {
+        Some(x) => Ok(x),
+        None => Err(c.field_error(slot, name, format!("{what} is required"))),
+    }
+}
+
+/// Any integer.
+pub struct Int;
+impl FieldSpec for Int {
+    type Out = i32;
+    fn read(c: &RawCard, slot: usize, name: &str, default: Option<i32>) -> Result<i32, Diagnostic> {
+        need(c, slot, name, c.opt_int(slot, name)?, default, "an integer")
+    }
+    fn write(v: &i32, out: &mut Vec<Value>, slot: usize) {
+        put(out, slot, Value::Int(i64::from(*v)));
+    }
+}
+
+/// An identification number: an integer > 0.
+pub struct Id;
+impl FieldSpec for Id {
+    type Out = i32;
+    fn read(c: &RawCard, slot: usize, name: &str, default: Option<i32>) -> Result<i32, Diagnostic> {
+        let v = need(
+            c,
+            slot,
+            name,
+            c.opt_int(slot, name)?,
+            default,
+            "an integer > 0",
+        )?;
+        if v <= 0 {
+            return Err(c.field_error(slot, name, format!("expected an integer > 0, found {v}")));
+        }
+        Ok(v)
+    }
+    fn write(v: &i32, out: &mut Vec<Value>, slot: usize) {
+        Int::write(v, out, slot)
+    }
+}
+
+/// An integer ≥ 0 (coordinate system IDs, counts).
+pub struct NonNeg;
+impl FieldSpec for NonNeg {
+    type Out = i32;
+    fn read(c: &RawCard, slot: usize, name: &str, default: Option<i32>) -> Result<i32, Diagnostic> {
+        let v = need(
+            c,
+            slot,
+            name,
+            c.opt_int(slot, name)?,
+            default,
+            "an integer >= 0",
+        )?;
+        if v < 0 {
+            return Err(c.field_error(slot, name, format!("expected an integer >= 0, found {v}")));
+        }
+        Ok(v)
+    }
+    fn write(v: &i32, out: &mut Vec<Value>, slot: usize) {
+        Int::write(v, out, slot)
+    }
+}
+
+/// An optional integer (blank is `None`, with a meaning the card gives).
+pub struct OptInt;
+impl FieldSpec for OptInt {
+    type Out = Option<i32>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<i32>>,
+    ) -> Result<Option<i32>, Diagnostic> {
+        c.opt_int(slot, name)
+    }
+    fn write(v: &Option<i32>, out: &mut Vec<Value>, slot: usize) {
+        if let Some(i) = v {
+            Int::write(i, out, slot)
+        }
+    }
+}
+
+/// An optional identification number (> 0 when given).
+pub struct OptId;
+impl FieldSpec for OptId {
+    type Out = Option<i32>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<i32>>,
+    ) -> Result<Option<i32>, Diagnostic> {
+        match c.opt_int(slot, name)? {
+            Some(v) if v <= 0 => {
+                Err(c.field_error(slot, name, format!("expected an integer > 0, found {v}")))
+            }
+            v => Ok(v),
+        }
+    }
+    fn write(v: &Option<i32>, out: &mut Vec<Value>, slot: usize) {
+        OptInt::write(v, out, slot)
+    }
+}
+
+/// A real; an integer is accepted.
+pub struct Real;
+impl FieldSpec for Real {
+    type Out = f64;
+    fn read(c: &RawCard, slot: usize, name: &str, default: Option<f64>) -> Result<f64, Diagnostic> {
+        need(
+            c,
+            slot,
+            name,
+            c.opt_real(slot, name)?,
+            default,
+            "a real number",
+        )
+    }
+    fn write(v: &f64, out: &mut Vec<Value>, slot: usize) {
+        put(out, slot, Value::Real(*v));
+    }
+}
+
+/// An optional real (blank is `None`).
+pub struct OptReal;
+impl FieldSpec for OptReal {
+    type Out = Option<f64>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<f64>>,
+    ) -> Result<Option<f64>, Diagnostic> {
+        c.opt_real(slot, name)
+    }
+    fn write(v: &Option<f64>, out: &mut Vec<Value>, slot: usize) {
+        if let Some(x) = v {
+            Real::write(x, out, slot)
+        }
+    }
+}
+
+/// A character value (upper-cased).
+pub struct Char;
+impl FieldSpec for Char {
+    type Out = String;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        default: Option<String>,
+    ) -> Result<String, Diagnostic> {
+        need(
+            c,
+            slot,
+            name,
+            c.opt_char(slot, name)?,
+            default,
+            "a character value",
+        )
+    }
+    fn write(v: &String, out: &mut Vec<Value>, slot: usize) {
+        put(out, slot, Value::Char(v.clone()));
+    }
+}
+
+/// An optional character value.
+pub struct OptChar;
+impl FieldSpec for OptChar {
+    type Out = Option<String>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<String>>,
+    ) -> Result<Option<String>, Diagnostic> {
+        c.opt_char(slot, name)
+    }
+    fn write(v: &Option<String>, out: &mut Vec<Value>, slot: usize) {
+        if let Some(s) = v {
+            Char::write(s, out, slot)
+        }
+    }
+}
+
+/// Degree-of-freedom component numbers, such as `123456` or `0` (a scalar point).
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
+pub struct Dofs(pub u8);
+
+impl Dofs {
+    pub const ALL: Dofs = Dofs(0b111_1110);
+    /// Whether component `c` (1–6, or 0 for a scalar point) is in the set.
+    pub fn contains(self, c: u8) -> bool {
+        c <= 6 && self.0 & (1 << c) != 0
+    }
+    /// The components in ascending order.
+    pub fn components(self) -> impl Iterator<Item = u8> {
+        (0..=6u8).filter(move |&c| self.contains(c))
+    }
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+    /// Parses the digits of a component field; each digit 0–6 at most once.
+    pub fn parse(t: &str) -> Option<Dofs> {
+        if t.is_empty() || t.len() > 7 {
+            return None;
+        }
+        let mut m = 0u8;
+        for b in t.bytes() {
+            if !(b'0'..=b'6').contains(&b) {
+                return None;
+            }
+            let bit = 1 << (b - b'0');
+            if m & bit != 0 {
+                return None;
+            }
+            m |= bit;
+        }
+        Some(Dofs(m))
+    }
+    pub fn to_int(self) -> i64 {
+        self.components()
+            .fold(0i64, |acc, c| acc * 10 + i64::from(c))
+    }
+}
+
+impl fmt::Debug for Dofs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Dofs({})", self.to_int())
+    }
+}
+
+impl fmt::Display for Dofs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for c in self.components() {
+            write!(f, "{c}")?;
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn read_dofs(c: &RawCard, slot: usize, name: &str) -> Result<Option<Dofs>, Diagnostic> {
+    let t = c.text(slot);
+    if t.is_empty() {
+        return Ok(None);
+    }
+    Dofs::parse(t).map(Some).ok_or_else(|| {
+        c.field_error(
+            slot,
+            name,
+            format!(
+                "expected component numbers (digits 1-6, each at most once, or 0), found '{t}'"
+            ),
+        )
+    })
+}
+
+/// Component numbers (required unless defaulted).
+pub struct Dof;
+impl FieldSpec for Dof {
+    type Out = Dofs;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        default: Option<Dofs>,
+    ) -> Result<Dofs, Diagnostic> {
+        need(
+            c,
+            slot,
+            name,
+            read_dofs(c, slot, name)?,
+            default,
+            "component numbers",
+        )
+    }
+    fn write(v: &Dofs, out: &mut Vec<Value>, slot: usize) {
+        put(out, slot, Value::Int(v.to_int()));
+    }
+}
+
+/// Optional component numbers.
+pub struct OptDof;
+impl FieldSpec for OptDof {
+    type Out = Option<Dofs>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<Dofs>>,
+    ) -> Result<Option<Dofs>, Diagnostic> {
+        read_dofs(c, slot, name)
+    }
+    fn write(v: &Option<Dofs>, out: &mut Vec<Value>, slot: usize) {
+        if let Some(d) = v {
+            Dof::write(d, out, slot)
+        }
+    }
+}
+
+/// A field that is blank in the card's format (a reserved field); anything else in it is an error.
+pub struct Blank;
+impl FieldSpec for Blank {
+    type Out = ();
+    fn read(c: &RawCard, slot: usize, name: &str, _: Option<()>) -> Result<(), Diagnostic> {
+        let t = c.text(slot);
+        if t.is_empty() {
+            Ok(())
+        } else {
+            Err(c.field_error(slot, name, format!("this field must be blank, found '{t}'")))
+        }
+    }
+    fn write(_: &(), _: &mut Vec<Value>, _: usize) {}
+}
+
+/// Element orientation: the vector X1, X2, X3 (reals) or the grid G0 (an integer in the X1 field).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Orientation {
+    /// Blank: the element takes its orientation from a default card (BAROR/BEAMOR).
+    Default,
+    Vector([f64; 3]),
+    Grid(i32),
+}
+
+/// Three slots: X1/G0, X2, X3.
+pub struct Orient;
+impl FieldSpec for Orient {
+    type Out = Orientation;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        _name: &str,
+        _: Option<Orientation>,
+    ) -> Result<Orientation, Diagnostic> {
+        let t = c.text(slot);
+        if t.is_empty() && c.is_blank(slot + 1) && c.is_blank(slot + 2) {
+            return Ok(Orientation::Default);
+        }
+        if crate::value::parse_int(t).is_some() {
+            let g = c.opt_int(slot, "G0")?.unwrap_or(0);
+            if !c.is_blank(slot + 1) || !c.is_blank(slot + 2) {
+                return Err(c.field_error(
+                    slot + 1,
+                    "X2",
+                    "must be blank when field 6 holds the grid G0",
+                ));
+            }
+            if g <= 0 {
+                return Err(c.field_error(
+                    slot,
+                    "G0",
+                    format!("expected a grid ID > 0, found {g}"),
+                ));
+            }
+            return Ok(Orientation::Grid(g));
+        }
+        let x1 = c.opt_real(slot, "X1")?.unwrap_or(0.0);
+        let x2 = c.opt_real(slot + 1, "X2")?.unwrap_or(0.0);
+        let x3 = c.opt_real(slot + 2, "X3")?.unwrap_or(0.0);
+        Ok(Orientation::Vector([x1, x2, x3]))
+    }
+    fn write(v: &Orientation, out: &mut Vec<Value>, slot: usize) {
+        match v {
+            Orientation::Default => {}
+            Orientation::Grid(g) => put(out, slot, Value::Int(i64::from(*g))),
+            Orientation::Vector(x) => {
+                for (i, xi) in x.iter().enumerate() {
+                    put(out, slot + i, Value::Real(*xi));
+                }
+            }
+        }
+    }
+}
+
+/// Shell material orientation: the angle THETA (real, degrees) or the coordinate system MCID (integer).
+#[derive(Debug, Clone, PartialEq)]
+pub enum MaterialAngle {
+    Theta(f64),
+    Mcid(i32),
+}
+
+pub struct ThetaMcid;
+impl FieldSpec for ThetaMcid {
+    type Out = MaterialAngle;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<MaterialAngle>,
+    ) -> Result<MaterialAngle, Diagnostic> {
+        let t = c.text(slot);
+        if t.is_empty() {
+            return Ok(MaterialAngle::Theta(0.0));
+        }
+        if crate::value::parse_int(t).is_some() {
+            let m = c.opt_int(slot, "MCID")?.unwrap_or(0);
+            if m < 0 {
+                return Err(c.field_error(
+                    slot,
+                    "MCID",
+                    format!("expected a coordinate system ID >= 0, found {m}"),
+                ));
+            }
+            return Ok(MaterialAngle::Mcid(m));
+        }
+        Ok(MaterialAngle::Theta(c.opt_real(slot, name)?.unwrap_or(0.0)))
+    }
+    fn write(v: &MaterialAngle, out: &mut Vec<Value>, slot: usize) {
+        match v {
+            MaterialAngle::Theta(x) => put(out, slot, Value::Real(*x)),
+            MaterialAngle::Mcid(m) => put(out, slot, Value::Int(i64::from(*m))),
+        }
+    }
+}
+
+/// Reads a list of integers from `from` to the last field, skipping blanks, with `a THRU b` expanded
+/// when `thru` is set. A range of more than 50 million IDs is an error, not an allocation.
+pub fn read_id_list(
+    c: &RawCard,
+    from: usize,
+    name: &str,
+    thru: bool,
+) -> Result<Vec<i32>, Diagnostic> {
+    let mut out: Vec<i32> = Vec::new();
+    let last = c.last_nonblank();
+    let mut s = from;
+    while s <= last {
+        let t = c.text(s);
+        if t.is_empty() {
+            s += 1;
+            continue;
+        }
+        if thru && t == "THRU" {
+            let Some(&a) = out.last() else {
+                return Err(c.field_error(s, name, "THRU must follow a first ID"));
+            };
+            let b = c.opt_int(s + 1, name)?;
+            let Some(b) = b else {
+                return Err(c.field_error(s + 1, name, "THRU must be followed by a last ID"));
+            };
+            if b < a {
+                return Err(c.field_error(
+                    s + 1,
+                    name,
+                    format!("THRU range {a} THRU {b} runs backwards"),
+                ));
+            }
+            if i64::from(b) - i64::from(a) > 50_000_000 {
+                return Err(c.field_error(
+                    s + 1,
+                    name,
+                    format!("THRU range {a} THRU {b} is too long"),
+                ));
+            }
+            out.extend(a + 1..=b);
+            s += 2;
+            continue;
+        }
+        match c.opt_int(s, name)? {
+            Some(v) if v > 0 => out.push(v),
+            Some(v) => {
+                return Err(c.field_error(s, name, format!("expected an ID > 0, found {v}")))
+            }
+            None => unreachable!("blank handled above"),
+        }
+        s += 1;
+    }
+    Ok(out)
+}
+
+/// Reads the reals from `from` to the last field (blanks skipped).
+pub fn read_real_list(c: &RawCard, from: usize, name: &str) -> Result<Vec<f64>, Diagnostic> {
+    let mut out = Vec::new();
+    for s in from..=c.last_nonblank() {
+        if let Some(x) = c.opt_real(s, name)? {
+            out.push(x);
+        }
+    }
+    Ok(out)
+}
+
+pub(crate) fn push_ids(out: &mut Vec<Value>, ids: &[i32]) {
+    out.extend(ids.iter().map(|&i| Value::Int(i64::from(i))));
+}
