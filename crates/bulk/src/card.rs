@@ -63,6 +63,14 @@ macro_rules! card {
                 warn: &mut Vec<$crate::diag::Diagnostic>,
             ) -> Result<Self, Vec<$crate::diag::Diagnostic>> {
                 let mut errs: Vec<$crate::diag::Diagnostic> = Vec::new();
+                let last_slot = 0usize $( .max($slot + <$spec as $crate::spec::FieldSpec>::WIDTH - 1) )*;
+                let used = c.last_nonblank();
+                if used > last_slot {
+                    errs.push(c.field_error(used, "extra", format!(
+                        "{} has {} data fields; this field holds '{}' beyond the last one",
+                        $cname, last_slot, c.text(used)
+                    )));
+                }
                 $(
                     let $field = match <$spec as $crate::spec::FieldSpec>::read(
                         c, $slot, stringify!($field), $crate::__default_opt!($($def)?)

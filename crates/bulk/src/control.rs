@@ -75,6 +75,9 @@ pub struct CaseRequests {
     pub label: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub autospc: Option<bool>,
+    /// Where each command was given: command name → location (for messages).
+    #[serde(skip)]
+    pub given_at: std::collections::BTreeMap<&'static str, crate::diag::Loc>,
 }
 
 impl CaseRequests {
@@ -91,6 +94,11 @@ impl CaseRequests {
             subtitle: self.subtitle.clone().or_else(|| defaults.subtitle.clone()),
             label: self.label.clone().or_else(|| defaults.label.clone()),
             autospc: self.autospc.or(defaults.autospc),
+            given_at: {
+                let mut m = defaults.given_at.clone();
+                m.extend(self.given_at.iter().map(|(k, v)| (*k, *v)));
+                m
+            },
         }
     }
 }
@@ -152,7 +160,7 @@ pub(crate) struct CaseReader {
 }
 
 impl CaseReader {
-    pub(crate) fn line(&mut self, cc: &mut CaseControl, raw: &str) -> CaseLine {
+    pub(crate) fn line(&mut self, cc: &mut CaseControl, raw: &str, at: crate::diag::Loc) -> CaseLine {
         let text = raw.split('$').next().unwrap_or("").trim_end();
         // A line that ends with a comma continues (SET lists and the like).
         if let Some(stripped) = text.strip_suffix(',') {
@@ -223,10 +231,12 @@ impl CaseReader {
             None => &mut cc.defaults,
         };
         let int = |v: &str| v.trim().parse::<i64>().ok();
-        let set_int = |slot: &mut Option<i64>, name: &str| -> CaseLine {
+        let given_at = &mut target.given_at;
+        let mut set_int = |slot: &mut Option<i64>, name: &'static str| -> CaseLine {
             match int(value_text) {
                 Some(i) => {
                     *slot = Some(i);
+                    given_at.insert(name, at);
                     CaseLine::Ok
                 }
                 None => CaseLine::Warn(format!(
@@ -293,7 +303,7 @@ mod tests {
             "SET 1 = AERO1",
             "PLOT SET 1",
         ] {
-            r.line(&mut cc, l);
+            r.line(&mut cc, l, crate::diag::Loc::default());
         }
         let s = cc.resolved_subcases();
         assert_eq!(s.len(), 2);

@@ -101,6 +101,8 @@ struct Reader {
     case_reader: CaseReader,
     card: RawCard,
     card_open: bool,
+    /// A line of the open card had an error: the card is not used.
+    card_bad: bool,
     /// After a line that could not start a card, its continuation lines are skipped.
     skipping: bool,
     unknown_seen: HashMap<String, usize>,
@@ -165,6 +167,7 @@ fn read(
         case_reader: CaseReader::default(),
         card: RawCard::default(),
         card_open: false,
+        card_bad: false,
         skipping: false,
         unknown_seen: HashMap::new(),
         options,
@@ -299,7 +302,7 @@ impl Reader {
                     return;
                 }
                 self.deck.case.lines.push(text.to_string());
-                if let CaseLine::Warn(w) = self.case_reader.line(&mut self.deck.case, text) {
+                if let CaseLine::Warn(w) = self.case_reader.line(&mut self.deck.case, text, Loc { file, line }) {
                     self.warn(file, line, "", w);
                 }
             }
@@ -479,6 +482,7 @@ impl Reader {
             let fname = self.deck.files[file as usize].clone();
             self.card.start(name, large, &fname, Loc { file, line });
             self.card_open = true;
+            self.card_bad = false;
         }
         let width = if large { 4 } else { 8 };
         if free {
@@ -489,6 +493,7 @@ impl Reader {
             }
             let _continuation_marker = toks.next();
             if toks.any(|t| !t.trim().is_empty()) {
+                self.card_bad = true;
                 let label = self.card.label();
                 self.error(
                     file,
@@ -513,6 +518,9 @@ impl Reader {
             return;
         }
         self.card_open = false;
+        if self.card_bad {
+            return;
+        }
         let c = &self.card;
         if !self.deck.bulk.add(c, &mut self.deck.diagnostics) {
             let name = c.name().to_string();

@@ -10,6 +10,8 @@ use std::fmt;
 
 pub trait FieldSpec {
     type Out: Clone + PartialEq + fmt::Debug;
+    /// The number of slots the field takes.
+    const WIDTH: usize = 1;
     /// Reads the field in `slot`; `default` is the value for a blank field (`None`: the field is required).
     fn read(
         c: &RawCard,
@@ -365,6 +367,7 @@ pub enum Orientation {
 pub struct Orient;
 impl FieldSpec for Orient {
     type Out = Orientation;
+    const WIDTH: usize = 3;
     fn read(
         c: &RawCard,
         slot: usize,

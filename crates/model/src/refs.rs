@@ -879,7 +879,6 @@ impl<'a> Checker<'a> {
 
     fn check_case_control(&mut self) {
         let deck = self.deck;
-        let file = deck.files[0].clone();
         for s in deck.case.resolved_subcases() {
             let r = &s.requests;
             let checks = [
@@ -895,18 +894,21 @@ impl<'a> Checker<'a> {
                     .ok()
                     .is_some_and(|i| self.get(ns, i).is_some());
                 if !found {
+                    let at = r.given_at.get(cmd).copied().unwrap_or_default();
+                    let f = self.file(at);
                     self.diags.push(Diagnostic::error(
-                        &file,
-                        0,
+                        &f,
+                        at.line,
                         format!("SUBCASE {}", s.id),
                         format!("{cmd} = {id}: no {} {id} in the bulk data", ns.what()),
                     ));
                 }
             }
             if let Some(m) = r.mpc {
+                let at = r.given_at.get("MPC").copied().unwrap_or_default();
                 self.diags.push(Diagnostic::error(
-                    &file,
-                    0,
+                    &self.file(at),
+                    at.line,
                     format!("SUBCASE {}", s.id),
                     format!("MPC = {m}: MPC and MPCADD cards are not supported"),
                 ));

@@ -1,0 +1,115 @@
+//! Reading the decks in tests/decks: every input-format feature, and every kind of bad input.
+
+use aeroflutter_bulk::spec::Dofs;
+use aeroflutter_bulk::{read_file, read_str, write_deck, Format};
+use std::path::PathBuf;
+
+fn deck_path(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/decks").join(name)
+}
+
+#[test]
+fn formats_deck_reads_every_feature() {
+    let deck = read_file(deck_path("formats.bdf")).unwrap();
+    let errors: Vec<String> = deck.errors().map(ToString::to_string).collect();
+    assert!(errors.is_empty(), "{errors:#?}");
+    assert_eq!(deck.warnings().count(), 0);
+    assert_eq!(deck.files.len(), 3, "two INCLUDEs: {:?}", deck.files);
+    let sol = deck.exec.sol.as_ref().unwrap();
+    assert_eq!((sol.text.as_str(), sol.number), ("SEFLUTTR", Some(145)));
+    let sc = deck.case.resolved_subcases();
+    assert_eq!(sc.len(), 2);
+    assert_eq!((sc[0].id, sc[0].requests.fmethod, sc[0].requests.method), (1, Some(30), Some(10)));
+    assert_eq!((sc[1].requests.fmethod, sc[1].requests.sdamp, sc[1].requests.spc), (Some(31), Some(7), Some(1)));
+    assert_eq!(sc[1].requests.subtitle.as_deref(), Some("FOUR-LETTER ABBREVIATION"));
+
+    let b = &deck.bulk;
+    let grid = |id: i32| &b.grids.iter().find(|g| g.id == id).unwrap().card;
+    assert_eq!(grid(1).ps, Some(Dofs::ALL));
+    assert_eq!((grid(2).cp, grid(2).x3), (Some(5), -0.25));
+    // Large field with a star continuation: 1.+1, 7.175-2, 1.D-3.
+    let g3 = grid(3);
+    assert_eq!((g3.x1, g3.x2, g3.x3, g3.cd), (10.0, 0.07175, 1e-3, Some(0)));
+    // Free field, a blank written as a space; 10.4+6.
+    assert_eq!((grid(4).cp, grid(4).x1), (None, 10.4e6));
+    // Tabs expanded to 8-column stops.
+    assert_eq!((grid(5).x1, grid(5).x2, grid(5).x3), (1.5, 2.5, 3.5));
+    // INCLUDE with a continued quoted name, and lower-case include with double quotes.
+    assert!(b.grids.iter().any(|g| g.id == 1002) && b.grids.iter().any(|g| g.id == 1004));
+    // Nothing after ENDDATA.
+    assert!(b.grids.iter().all(|g| g.id != 99));
+    assert_eq!(b.grids.len(), 9);
+    // Continuations joined by position, labels that do not match; THRU expanded.
+    assert_eq!(b.set1s[0].ids, vec![1, 2, 3, 4, 5, 1001, 1002, 1003, 1004]);
+    assert_eq!(b.spc1s[0].grids, vec![1, 2]);
+    // Small parent, free continuation, large continuation in one card.
+    assert_eq!(b.flfacts[0].values, vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
+    let v = &b.flfacts[1].values;
+    assert_eq!(v.len(), 30);
+    assert!((v[25] - 392.068_965_517).abs() < 1e-6 && v[29] == 450.0);
+    let v = &b.flfacts[2].values;
+    assert!((v[1] - 26.0 / 17.0).abs() < 1e-12 && (v[2] - 2.8).abs() < 1e-12);
+    // PARAM with the name filling its 8 columns, and lower case.
+    assert_eq!(b.param("COUPMASS").and_then(|p| p.int()), Some(1));
+    assert_eq!(b.param("WTMASS").and_then(|p| p.real()), Some(0.00259));
+    // MAT1 in large field from an include.
+    let m = &b.mat1s[0];
+    assert_eq!((m.e, m.g, m.nu, m.rho), (Some(7.0e10), Some(2.6e10), Some(0.33), 2700.0));
+    assert_eq!(b.flutters[1].eps, 1e-4);
+    assert_eq!(b.tabdmp1s[0].points, vec![(0.0, 0.02), (1000.0, 0.03)]);
+}
+
+#[test]
+fn bad_deck_reports_every_error_with_file_line_card_and_field() {
+    let deck = read_file(deck_path("bad.bdf")).unwrap();
+    let got: Vec<String> = deck
+        .errors()
+        .map(|d| {
+            let s = d.to_string();
+            s[s.find("bad.bdf").unwrap()..].to_string()
+        })
+        .collect();
+    let want = [
+        "bad.bdf:5: continuation line '+ORPHAN' has no card before it",
+        "bad.bdf:8: CBAR 101, field 5 (GB): expected an integer, found '1.5'",
+        "bad.bdf:9: CQUAD4 7, field 7 (G4): an integer > 0 is required",
+        "bad.bdf:10: PSHELL 2, field 4 (T): expected a real number, found 'ABC'",
+        "bad.bdf:13: CAERO1 1001, field 2 (EXTRA): CAERO1 has 16 data fields; this field holds '7' beyond the last one",
+        "bad.bdf:14: '123' is not a card name",
+        "bad.bdf:15: GRID 3: a free-field line holds at most 8 data fields and a continuation marker",
+        "bad.bdf:16: MAT1 1, field 5 (NU): Poisson's ratio must be in [-1, 0.5), found 0.7",
+        "bad.bdf:17: EIGRL 1, field 5 (ND): ND must be > 0",
+    ];
+    assert_eq!(got, want);
+    // Cards with errors are dropped: only GRID 1 and 2 are left.
+    assert_eq!(deck.bulk.grids.len(), 2);
+    let warnings: Vec<String> = deck.warnings().map(ToString::to_string).collect();
+    assert_eq!(warnings.len(), 1);
+    assert!(warnings[0].ends_with("bad.bdf:18: warning: FOOBAR 1: unsupported card FOOBAR: kept for writing back, not used by any analysis"), "{warnings:?}");
+}
+
+#[test]
+fn write_and_read_back_in_every_format() {
+    let deck = read_file(deck_path("formats.bdf")).unwrap();
+    for format in [Format::Small, Format::Large, Format::Free] {
+        let mut out = Vec::new();
+        write_deck(&deck, &mut out, format).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let again = read_str("written.bdf", &text, None);
+        assert!(!again.has_errors(), "{format:?}: {:?}\n{text}", again.errors().collect::<Vec<_>>());
+        assert_eq!(again.bulk, deck.bulk, "{format:?}\n{text}");
+        assert_eq!(again.exec.sol, deck.exec.sol);
+        assert_eq!(again.case.resolved_subcases().len(), 2);
+    }
+}
+
+#[test]
+fn includes_and_odd_input_from_memory_do_not_panic() {
+    let d = read_str("m.bdf", "INCLUDE 'x.bdf'\nGRID,1\n", None);
+    assert!(d.errors().any(|e| e.message.contains("INCLUDE is not available")));
+    let d = read_str("m.bdf", "INCLUDE 'never closed\n", None);
+    assert!(d.has_errors());
+    for text in ["", "\n\n", "$ only\n", "*\n", ",\n", "GRID*\n*\n*\n", "SOL 103\n", "CEND\nBEGIN BULK\n+\n", "\u{e9}\u{e9}\u{e9}\n", "GRID\t\t\t\t\t\t\t\t\t\t\t1\n"] {
+        let _ = read_str("m.bdf", text, None);
+    }
+}

@@ -1,0 +1,93 @@
+//! The model built from small decks: coordinate systems in any order, references checked.
+
+use aeroflutter_bulk::read_str;
+
+fn build(text: &str) -> (Option<aeroflutter_model::Model>, Vec<String>) {
+    let deck = read_str("t.bdf", text, None);
+    let mut msgs: Vec<String> = deck.errors().map(ToString::to_string).collect();
+    let (model, diags) = aeroflutter_model::build(&deck);
+    msgs.extend(diags.iter().filter(|d| d.is_error()).map(ToString::to_string));
+    (model, msgs)
+}
+
+fn close(a: [f64; 3], b: [f64; 3]) -> bool {
+    (0..3).all(|i| (a[i] - b[i]).abs() < 1e-9)
+}
+
+#[test]
+fn coordinate_chains_resolve_in_any_order() {
+    // 3 refers to 2, 2 to 1 (cylindrical), 1 is defined last; grid 10 is in 3, grid 11 in 1 with CD 1.
+    let (model, errors) = build(
+        "GRID,10,3,1.,0.,0.\n\
+         GRID,11,1,2.,90.,5.,1\n\
+         CORD2R,3,2,0.,0.,0.,0.,0.,1.,\n,0.,1.,0.\n\
+         CORD2R,2,1,1.,90.,0.,1.,90.,1.,\n,2.,90.,0.\n\
+         CORD2C,1,,0.,0.,0.,0.,0.,1.,\n,1.,0.,0.\n",
+    );
+    assert!(errors.is_empty(), "{errors:#?}");
+    let m = model.unwrap();
+    // System 1 is cylindrical about basic z; 2 sits at r = 1, θ = 90° (basic (0, 1, 0)), x along basic y.
+    let c2 = &m.coords[&2];
+    assert!(close(c2.origin, [0.0, 1.0, 0.0]) && close(c2.axes[0], [0.0, 1.0, 0.0]));
+    // System 3: x3 along the local y of 2, which is basic -x.
+    assert!(close(m.grid(10).unwrap().x, [-1.0, 1.0, 0.0]), "{:?}", m.grid(10).unwrap().x);
+    let g11 = m.grid(11).unwrap();
+    assert!(close(g11.x, [0.0, 2.0, 5.0]));
+    // Displacement directions of CD = 1 at θ = 90°: r along basic y, θ along basic -x.
+    assert!(close(g11.cd_axes[0], [0.0, 1.0, 0.0]) && close(g11.cd_axes[1], [-1.0, 0.0, 0.0]));
+}
+
+#[test]
+fn cord1_uses_grids_located_in_other_systems() {
+    let (model, errors) = build(
+        "CORD1R,5,1,2,3\nGRID,1,7,0.,0.,0.\nGRID,2,7,0.,0.,1.\nGRID,3,7,1.,0.,0.\nGRID,4,5,1.,2.,3.\n\
+         CORD2R,7,,10.,0.,0.,10.,0.,1.,\n,11.,0.,0.\n",
+    );
+    assert!(errors.is_empty(), "{errors:#?}");
+    assert!(close(model.unwrap().grid(4).unwrap().x, [11.0, 2.0, 3.0]));
+}
+
+#[test]
+fn cycles_and_missing_systems_are_reported() {
+    let (model, errors) = build("CORD2R,1,2,0.,0.,0.,0.,0.,1.,\n,1.,0.,0.\nCORD2R,2,1,0.,0.,0.,0.,0.,1.,\n,1.,0.,0.\nCORD2R,3,9,0.,0.,0.,0.,0.,1.,\n,1.,0.,0.\nCORD2R,4,,0.,0.,0.,0.,0.,1.,\n,0.,0.,2.\n");
+    assert!(model.is_none());
+    let all = errors.join("\n");
+    assert!(all.contains("t.bdf:1: CORD2R 1, field 3 (RID): cannot be resolved: its reference system RID = 2 depends on this one (a cycle)"), "{all}");
+    assert!(all.contains("CORD2R 3, field 3 (RID): cannot be resolved: its reference system RID = 9 is not defined"), "{all}");
+    assert!(all.contains("CORD2R 4: the three points are coincident or collinear"), "{all}");
+}
+
+#[test]
+fn dangling_and_duplicate_ids_name_both_cards() {
+    let (_, errors) = build(
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,2,,1.,0.,5.\nGRID,1,,0.,0.,0.\n\
+         CBAR,10,7,1,2,0.,0.,1.\nCBAR,11,8,1,3,0.,0.,1.\nPSHELL,8,1,.1\nMAT1,1,7.+10,,.3\n\
+         SPLINE1,100,500,500,520,77\nFLUTTER,30,PK,1,2,3\nFLFACT,1,1.\n",
+    );
+    let all = errors.join("\n");
+    for want in [
+        "t.bdf:3: GRID 2: grid 2 is defined twice: also by GRID at t.bdf:2",
+        "t.bdf:5: CBAR 10, field 3 (PID): property 7 (PBAR or PBARL) is not defined",
+        "t.bdf:6: CBAR 11, field 3 (PID): property 8 is a PSHELL (at t.bdf:7), but this element needs PBAR or PBARL",
+        "t.bdf:6: CBAR 11, field 5 (GB): grid 3 is not defined",
+        "t.bdf:9: SPLINE1 100, field 3 (CAERO): aerodynamic panel (CAEROi) 500 is not defined",
+        "t.bdf:9: SPLINE1 100, field 6 (SETG): SET1 77 (the structural grids of the spline) is not defined",
+        "t.bdf:10: FLUTTER 30, field 5 (MACH): FLFACT 2 is not defined",
+        "t.bdf:10: FLUTTER 30, field 6 (VEL): FLFACT 3 is not defined",
+    ] {
+        assert!(all.contains(want), "missing: {want}\nin:\n{all}");
+    }
+    // An identical repeat is only a warning.
+    assert!(!all.contains("GRID 1: grid 1 is defined twice"), "{all}");
+}
+
+#[test]
+fn spline_box_ranges_follow_the_panel() {
+    let (_, errors) = build(
+        "GRID,1,,0.,0.,0.\nSET1,9,1\nAERO,0,1.,1.,1.\nPAERO1,1\nCAERO1,100,1,,4,2,,,1\n,0.,0.,0.,1.,0.,1.,0.,1.\n\
+         SPLINE1,5,100,100,107,9\nSPLINE1,6,100,104,108,9\n",
+    );
+    let all = errors.join("\n");
+    assert!(!all.contains("SPLINE1 5"), "{all}");
+    assert!(all.contains("SPLINE1 6: boxes 104..108 are outside CAERO1 100, whose boxes are 100..107"), "{all}");
+}
