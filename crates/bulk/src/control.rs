@@ -30,10 +30,11 @@ impl Sol {
             "SEAERO" => Some(146),
             "DESOPT" => Some(200),
             _ => head.parse::<u32>().ok().map(|n| match (app, n) {
-                // COSMIC NASTRAN rigid formats under APP AERO: 9 blade flutter, 10 modal flutter, 11 modal aeroelastic response.
+                // COSMIC NASTRAN rigid formats under APP AERO: 10 modal flutter, 11 modal aeroelastic response.
                 (Some("AERO"), 10) => 145,
                 (Some("AERO"), 11) => 146,
-                (Some("DISP") | None, 3) if app.is_some() => 103,
+                // SOL 3 (rigid format 3, normal modes) is the old name of SOL 103.
+                (_, 3) => 103,
                 (_, n) => n,
             }),
         };
@@ -160,7 +161,12 @@ pub(crate) struct CaseReader {
 }
 
 impl CaseReader {
-    pub(crate) fn line(&mut self, cc: &mut CaseControl, raw: &str, at: crate::diag::Loc) -> CaseLine {
+    pub(crate) fn line(
+        &mut self,
+        cc: &mut CaseControl,
+        raw: &str,
+        at: crate::diag::Loc,
+    ) -> CaseLine {
         let text = raw.split('$').next().unwrap_or("").trim_end();
         // A line that ends with a comma continues (SET lists and the like).
         if let Some(stripped) = text.strip_suffix(',') {

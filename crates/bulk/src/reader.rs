@@ -302,7 +302,10 @@ impl Reader {
                     return;
                 }
                 self.deck.case.lines.push(text.to_string());
-                if let CaseLine::Warn(w) = self.case_reader.line(&mut self.deck.case, text, Loc { file, line }) {
+                if let CaseLine::Warn(w) =
+                    self.case_reader
+                        .line(&mut self.deck.case, text, Loc { file, line })
+                {
                     self.warn(file, line, "", w);
                 }
             }

@@ -5,7 +5,9 @@ use aeroflutter_bulk::{read_file, read_str, write_deck, Format};
 use std::path::PathBuf;
 
 fn deck_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/decks").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/decks")
+        .join(name)
 }
 
 #[test]
@@ -19,9 +21,22 @@ fn formats_deck_reads_every_feature() {
     assert_eq!((sol.text.as_str(), sol.number), ("SEFLUTTR", Some(145)));
     let sc = deck.case.resolved_subcases();
     assert_eq!(sc.len(), 2);
-    assert_eq!((sc[0].id, sc[0].requests.fmethod, sc[0].requests.method), (1, Some(30), Some(10)));
-    assert_eq!((sc[1].requests.fmethod, sc[1].requests.sdamp, sc[1].requests.spc), (Some(31), Some(7), Some(1)));
-    assert_eq!(sc[1].requests.subtitle.as_deref(), Some("FOUR-LETTER ABBREVIATION"));
+    assert_eq!(
+        (sc[0].id, sc[0].requests.fmethod, sc[0].requests.method),
+        (1, Some(30), Some(10))
+    );
+    assert_eq!(
+        (
+            sc[1].requests.fmethod,
+            sc[1].requests.sdamp,
+            sc[1].requests.spc
+        ),
+        (Some(31), Some(7), Some(1))
+    );
+    assert_eq!(
+        sc[1].requests.subtitle.as_deref(),
+        Some("FOUR-LETTER ABBREVIATION")
+    );
 
     let b = &deck.bulk;
     let grid = |id: i32| &b.grids.iter().find(|g| g.id == id).unwrap().card;
@@ -54,7 +69,10 @@ fn formats_deck_reads_every_feature() {
     assert_eq!(b.param("WTMASS").and_then(|p| p.real()), Some(0.00259));
     // MAT1 in large field from an include.
     let m = &b.mat1s[0];
-    assert_eq!((m.e, m.g, m.nu, m.rho), (Some(7.0e10), Some(2.6e10), Some(0.33), 2700.0));
+    assert_eq!(
+        (m.e, m.g, m.nu, m.rho),
+        (Some(7.0e10), Some(2.6e10), Some(0.33), 2700.0)
+    );
     assert_eq!(b.flutters[1].eps, 1e-4);
     assert_eq!(b.tabdmp1s[0].points, vec![(0.0, 0.02), (1000.0, 0.03)]);
 }
@@ -96,7 +114,11 @@ fn write_and_read_back_in_every_format() {
         write_deck(&deck, &mut out, format).unwrap();
         let text = String::from_utf8(out).unwrap();
         let again = read_str("written.bdf", &text, None);
-        assert!(!again.has_errors(), "{format:?}: {:?}\n{text}", again.errors().collect::<Vec<_>>());
+        assert!(
+            !again.has_errors(),
+            "{format:?}: {:?}\n{text}",
+            again.errors().collect::<Vec<_>>()
+        );
         assert_eq!(again.bulk, deck.bulk, "{format:?}\n{text}");
         assert_eq!(again.exec.sol, deck.exec.sol);
         assert_eq!(again.case.resolved_subcases().len(), 2);
@@ -106,10 +128,23 @@ fn write_and_read_back_in_every_format() {
 #[test]
 fn includes_and_odd_input_from_memory_do_not_panic() {
     let d = read_str("m.bdf", "INCLUDE 'x.bdf'\nGRID,1\n", None);
-    assert!(d.errors().any(|e| e.message.contains("INCLUDE is not available")));
+    assert!(d
+        .errors()
+        .any(|e| e.message.contains("INCLUDE is not available")));
     let d = read_str("m.bdf", "INCLUDE 'never closed\n", None);
     assert!(d.has_errors());
-    for text in ["", "\n\n", "$ only\n", "*\n", ",\n", "GRID*\n*\n*\n", "SOL 103\n", "CEND\nBEGIN BULK\n+\n", "\u{e9}\u{e9}\u{e9}\n", "GRID\t\t\t\t\t\t\t\t\t\t\t1\n"] {
+    for text in [
+        "",
+        "\n\n",
+        "$ only\n",
+        "*\n",
+        ",\n",
+        "GRID*\n*\n*\n",
+        "SOL 103\n",
+        "CEND\nBEGIN BULK\n+\n",
+        "\u{e9}\u{e9}\u{e9}\n",
+        "GRID\t\t\t\t\t\t\t\t\t\t\t1\n",
+    ] {
         let _ = read_str("m.bdf", text, None);
     }
 }

@@ -18,34 +18,96 @@ fn id() -> impl Strategy<Value = i64> {
     1i64..100_000_000
 }
 
-fn opt<T: std::fmt::Debug + Clone + 'static>(s: impl Strategy<Value = T> + 'static, f: fn(T) -> Value) -> BoxedStrategy<Value> {
+fn opt<T: std::fmt::Debug + Clone + 'static>(
+    s: impl Strategy<Value = T> + 'static,
+    f: fn(T) -> Value,
+) -> BoxedStrategy<Value> {
     prop_oneof![Just(Value::Blank), s.prop_map(f)].boxed()
 }
 
 /// Field values of a few card types, in their slot order.
 fn card_values() -> impl Strategy<Value = (&'static str, Vec<Value>)> {
-    let grid = (id(), opt(0i64..100, Value::Int), real(), real(), real(), opt(0i64..100, Value::Int))
-        .prop_map(|(i, cp, x, y, z, cd)| ("GRID", vec![Value::Int(i), cp, Value::Real(x), Value::Real(y), Value::Real(z), cd]));
-    let quad = (id(), id(), prop::collection::hash_set(id(), 4), opt(real(), Value::Real), opt(real(), Value::Real))
+    let grid = (
+        id(),
+        opt(0i64..100, Value::Int),
+        real(),
+        real(),
+        real(),
+        opt(0i64..100, Value::Int),
+    )
+        .prop_map(|(i, cp, x, y, z, cd)| {
+            (
+                "GRID",
+                vec![
+                    Value::Int(i),
+                    cp,
+                    Value::Real(x),
+                    Value::Real(y),
+                    Value::Real(z),
+                    cd,
+                ],
+            )
+        });
+    let quad = (
+        id(),
+        id(),
+        prop::collection::hash_set(id(), 4),
+        opt(real(), Value::Real),
+        opt(real(), Value::Real),
+    )
         .prop_map(|(e, p, g, th, z)| {
             let mut v = vec![Value::Int(e), Value::Int(p)];
             v.extend(g.into_iter().map(Value::Int));
             v.extend([th, z]);
             ("CQUAD4", v)
         });
-    let set1 = (id(), prop::collection::vec(id(), 1..40))
-        .prop_map(|(s, ids)| ("SET1", std::iter::once(s).chain(ids).map(Value::Int).collect()));
-    let flfact = (id(), prop::collection::vec(real(), 1..30))
-        .prop_map(|(s, v)| ("FLFACT", std::iter::once(Value::Int(s)).chain(v.into_iter().map(Value::Real)).collect()));
-    let caero = (id(), id(), 1i64..50, 1i64..50, prop::collection::vec(real(), 8), 0.0f64..10.0, 0.1f64..10.0)
+    let set1 = (id(), prop::collection::vec(id(), 1..40)).prop_map(|(s, ids)| {
+        (
+            "SET1",
+            std::iter::once(s).chain(ids).map(Value::Int).collect(),
+        )
+    });
+    let flfact = (id(), prop::collection::vec(real(), 1..30)).prop_map(|(s, v)| {
+        (
+            "FLFACT",
+            std::iter::once(Value::Int(s))
+                .chain(v.into_iter().map(Value::Real))
+                .collect(),
+        )
+    });
+    let caero = (
+        id(),
+        id(),
+        1i64..50,
+        1i64..50,
+        prop::collection::vec(real(), 8),
+        0.0f64..10.0,
+        0.1f64..10.0,
+    )
         .prop_map(|(e, p, ns, nc, pts, x12, x43)| {
-            let mut v = vec![Value::Int(e), Value::Int(p), Value::Int(0), Value::Int(ns), Value::Int(nc), Value::Blank, Value::Blank, Value::Int(1)];
+            let mut v = vec![
+                Value::Int(e),
+                Value::Int(p),
+                Value::Int(0),
+                Value::Int(ns),
+                Value::Int(nc),
+                Value::Blank,
+                Value::Blank,
+                Value::Int(1),
+            ];
             v.extend(pts.into_iter().map(Value::Real));
             v[11] = Value::Real(x12);
             v[15] = Value::Real(x43);
             ("CAERO1", v)
         });
-    let param = ("[A-Z][A-Z0-9]{0,7}", prop_oneof![any::<i32>().prop_map(|i| Value::Int(i.into())), real().prop_map(Value::Real), "[A-Z][A-Z0-9]{0,7}".prop_map(Value::Char)])
+    let param = (
+        "[A-Z][A-Z0-9]{0,7}",
+        prop_oneof![
+            any::<i32>().prop_map(|i| Value::Int(i.into())),
+            real().prop_map(Value::Real),
+            "[A-Z][A-Z0-9]{0,7}".prop_map(Value::Char)
+        ],
+    )
         .prop_map(|(n, v)| ("PARAM", vec![Value::Char(n), v]));
     prop_oneof![grid, quad, set1, flfact, caero, param]
 }
@@ -58,7 +120,12 @@ fn typed_round_trip<T: Card>(values: &[Value], format: Format) -> Result<(), Tes
     let mut text = String::new();
     write_card(&mut text, T::NAME, &card.to_values(), format);
     let deck = read_str("prop.bdf", &text, None);
-    prop_assert!(!deck.has_errors(), "{:?}\n{}", deck.errors().collect::<Vec<_>>(), text);
+    prop_assert!(
+        !deck.has_errors(),
+        "{:?}\n{}",
+        deck.errors().collect::<Vec<_>>(),
+        text
+    );
     let mut again: Option<T> = None;
     deck.bulk.for_each(&mut |name, _, vals| {
         if name == T::NAME {

@@ -56,17 +56,27 @@ fn main() -> ExitCode {
     }
 }
 
+/// Writes to standard output; a closed pipe (`| head`) ends the output quietly.
+fn write_stdout(bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    match std::io::stdout().lock().write_all(bytes) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r,
+    }
+}
+
 fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
     match cli.command {
         Command::Check { deck, json } => {
             let deck = aeroflutter_bulk::read_file(&deck)?;
             let (_, model_diags) = aeroflutter_model::build(&deck);
             let report = aeroflutter_model::check::CheckReport::new(&deck, &model_diags);
-            if json {
-                println!("{}", serde_json::to_string_pretty(&report)?);
+            let text = if json {
+                serde_json::to_string_pretty(&report)? + "\n"
             } else {
-                print!("{}", report.to_text());
-            }
+                report.to_text()
+            };
+            write_stdout(text.as_bytes())?;
             Ok(if report.is_usable() {
                 ExitCode::SUCCESS
             } else {
@@ -92,7 +102,11 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                     let mut f = std::io::BufWriter::new(std::fs::File::create(&p)?);
                     aeroflutter_bulk::write_deck(&deck, &mut f, format)?;
                 }
-                None => aeroflutter_bulk::write_deck(&deck, &mut std::io::stdout().lock(), format)?,
+                None => {
+                    let mut buf = Vec::new();
+                    aeroflutter_bulk::write_deck(&deck, &mut buf, format)?;
+                    write_stdout(&buf)?;
+                }
             }
             Ok(if deck.has_errors() {
                 ExitCode::from(1)

@@ -6,7 +6,12 @@ fn build(text: &str) -> (Option<aeroflutter_model::Model>, Vec<String>) {
     let deck = read_str("t.bdf", text, None);
     let mut msgs: Vec<String> = deck.errors().map(ToString::to_string).collect();
     let (model, diags) = aeroflutter_model::build(&deck);
-    msgs.extend(diags.iter().filter(|d| d.is_error()).map(ToString::to_string));
+    msgs.extend(
+        diags
+            .iter()
+            .filter(|d| d.is_error())
+            .map(ToString::to_string),
+    );
     (model, msgs)
 }
 
@@ -30,7 +35,11 @@ fn coordinate_chains_resolve_in_any_order() {
     let c2 = &m.coords[&2];
     assert!(close(c2.origin, [0.0, 1.0, 0.0]) && close(c2.axes[0], [0.0, 1.0, 0.0]));
     // System 3: x3 along the local y of 2, which is basic -x.
-    assert!(close(m.grid(10).unwrap().x, [-1.0, 1.0, 0.0]), "{:?}", m.grid(10).unwrap().x);
+    assert!(
+        close(m.grid(10).unwrap().x, [-1.0, 1.0, 0.0]),
+        "{:?}",
+        m.grid(10).unwrap().x
+    );
     let g11 = m.grid(11).unwrap();
     assert!(close(g11.x, [0.0, 2.0, 5.0]));
     // Displacement directions of CD = 1 at θ = 90°: r along basic y, θ along basic -x.
@@ -54,7 +63,10 @@ fn cycles_and_missing_systems_are_reported() {
     let all = errors.join("\n");
     assert!(all.contains("t.bdf:1: CORD2R 1, field 3 (RID): cannot be resolved: its reference system RID = 2 depends on this one (a cycle)"), "{all}");
     assert!(all.contains("CORD2R 3, field 3 (RID): cannot be resolved: its reference system RID = 9 is not defined"), "{all}");
-    assert!(all.contains("CORD2R 4: the three points are coincident or collinear"), "{all}");
+    assert!(
+        all.contains("CORD2R 4: the three points are coincident or collinear"),
+        "{all}"
+    );
 }
 
 #[test]
@@ -89,5 +101,8 @@ fn spline_box_ranges_follow_the_panel() {
     );
     let all = errors.join("\n");
     assert!(!all.contains("SPLINE1 5"), "{all}");
-    assert!(all.contains("SPLINE1 6: boxes 104..108 are outside CAERO1 100, whose boxes are 100..107"), "{all}");
+    assert!(
+        all.contains("SPLINE1 6: boxes 104..108 are outside CAERO1 100, whose boxes are 100..107"),
+        "{all}"
+    );
 }

@@ -534,8 +534,8 @@ card! {
         3 g1: Id, 4 g2: Id, 5 g3: Id, 6 g4: Id,
         7 theta_mcid: ThetaMcid,
         8 zoffs: OptReal,
-        11 tflag: Int = 0,
-        12 t1: OptReal, 13 t2: OptReal, 14 t3: OptReal, 15 t4: OptReal,
+        10 tflag: Int = 0,
+        11 t1: OptReal, 12 t2: OptReal, 13 t3: OptReal, 14 t4: OptReal,
     }
     check(card, raw, warn) {
         let g = [card.g1, card.g2, card.g3, card.g4];
@@ -557,8 +557,8 @@ card! {
         3 g1: Id, 4 g2: Id, 5 g3: Id,
         6 theta_mcid: ThetaMcid,
         7 zoffs: OptReal,
-        11 tflag: Int = 0,
-        12 t1: OptReal, 13 t2: OptReal, 14 t3: OptReal,
+        10 tflag: Int = 0,
+        11 t1: OptReal, 12 t2: OptReal, 13 t3: OptReal,
     }
     check(card, raw, warn) {
         if card.g1 == card.g2 || card.g1 == card.g3 || card.g2 == card.g3 {

@@ -1,0 +1,175 @@
+//! `aeroflutter-validate [DIR]`: runs aeroflutter on the shared validation decks (default
+//! `../shared/validation`) and prints, per deck, the reference figures, ours and the difference.
+//! Exits 1 when a check fails, 0 when all pass, and 0 with a SKIPPED line when DIR is missing.
+
+use aeroflutter_bulk::{read_file, read_str, write_deck, Format};
+use serde_json::Value as Json;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// Card counts of each deck by an independent reader (tools/reference_counts.py).
+const REFERENCE_COUNTS: &str = include_str!("../data/bulk_counts.json");
+
+fn main() -> ExitCode {
+    let root = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("../shared/validation"));
+    if !root.join("nastran").is_dir() {
+        println!(
+            "SKIPPED: no validation data at {} (expected its nastran/ folder)",
+            root.display()
+        );
+        return ExitCode::SUCCESS;
+    }
+    let reference: BTreeMap<String, Json> =
+        serde_json::from_str(REFERENCE_COUNTS).expect("embedded JSON");
+    let mut failures = 0;
+    let mut passes = 0;
+    let mut read_files: BTreeSet<PathBuf> = BTreeSet::new();
+    println!("Bulk data: every shared deck read, cross-referenced, written in small/large/free field and read back.");
+    println!(
+        "Reference card counts: {} (source per deck in data/bulk_counts.json).\n",
+        "pyNastran read_bdf, or f06_tools/cards.py for COSMIC decks"
+    );
+    println!(
+        "{:<66} {:>7} {:>7} {:>5} {:>6} {:>6} {:>9} {:>8}",
+        "deck", "ref", "ours", "diff", "errors", "warns", "rewrite", "ms"
+    );
+    for (rel, entry) in &reference {
+        let path = root.join(rel);
+        let mut problems: Vec<String> = Vec::new();
+        let t0 = Instant::now();
+        let deck = match read_file(&path) {
+            Ok(d) => d,
+            Err(e) => {
+                println!("{rel:<66} FAIL: {e}");
+                failures += 1;
+                continue;
+            }
+        };
+        let (model, model_diags) = aeroflutter_model::build(&deck);
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        for f in &deck.files {
+            read_files.insert(
+                Path::new(f)
+                    .canonicalize()
+                    .unwrap_or_else(|_| PathBuf::from(f)),
+            );
+        }
+        let errors: Vec<String> = deck
+            .errors()
+            .chain(model_diags.iter().filter(|d| d.is_error()))
+            .map(ToString::to_string)
+            .collect();
+        let warnings =
+            deck.warnings().count() + model_diags.iter().filter(|d| !d.is_error()).count();
+        problems.extend(errors.iter().take(5).cloned());
+        if model.is_none() {
+            problems.push("no model was built".into());
+        }
+        // Card counts against the independent reader.
+        let mut ours: BTreeMap<String, u64> = deck
+            .bulk
+            .counts()
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v as u64))
+            .collect();
+        for (k, v) in deck.unsupported_counts() {
+            ours.insert(k, v as u64);
+        }
+        let refc: BTreeMap<String, u64> = entry["cards"]
+            .as_object()
+            .expect("cards")
+            .iter()
+            .map(|(k, v)| (k.clone(), v.as_u64().unwrap_or(0)))
+            .collect();
+        let total_ref: u64 = refc.values().sum();
+        let total_ours: u64 = ours.values().sum();
+        for k in refc.keys().chain(ours.keys()).collect::<BTreeSet<_>>() {
+            let (a, b) = (
+                refc.get(k).copied().unwrap_or(0),
+                ours.get(k).copied().unwrap_or(0),
+            );
+            if a != b {
+                problems.push(format!("{k}: reference {a}, ours {b}"));
+            }
+        }
+        // Write in every format and read back to the same cards.
+        let mut rewrite = "ok";
+        for format in [Format::Small, Format::Large, Format::Free] {
+            let mut out = Vec::new();
+            write_deck(&deck, &mut out, format).expect("write to memory");
+            let again = read_str("rewritten.bdf", &String::from_utf8_lossy(&out), None);
+            if again.has_errors() || again.bulk != deck.bulk {
+                rewrite = "FAIL";
+                problems.push(format!(
+                    "{format:?} field: the deck read back differs ({} errors)",
+                    again.errors().count()
+                ));
+            }
+        }
+        let status = if problems.is_empty() {
+            passes += 1;
+            ""
+        } else {
+            failures += 1;
+            "  FAIL"
+        };
+        println!(
+            "{rel:<66} {total_ref:>7} {total_ours:>7} {:>5} {:>6} {:>6} {rewrite:>9} {ms:>8.1}{status}",
+            total_ours as i64 - total_ref as i64,
+            errors.len(),
+            warnings
+        );
+        for p in problems {
+            println!("    {p}");
+        }
+    }
+    // Every deck file under nastran/ must have been read by some deck (directly or as an INCLUDE).
+    let mut unread = Vec::new();
+    walk(&root.join("nastran"), &mut |p| {
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .unwrap_or("")
+            .to_ascii_lowercase();
+        if ["bdf", "dat", "inp", "inc", "nas"].contains(&ext.as_str()) {
+            let c = p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
+            if !read_files.contains(&c) {
+                unread.push(p.display().to_string());
+            }
+        }
+    });
+    if unread.is_empty() {
+        println!(
+            "\nevery .bdf/.dat/.inp/.inc file under nastran/ was read (as a deck or an INCLUDE)"
+        );
+    } else {
+        failures += 1;
+        println!("\nFAIL: deck files not read by any validation case: {unread:?}");
+    }
+    println!("\nvalidation: {passes} passed, {failures} failed");
+    if failures == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn walk(dir: &Path, f: &mut dyn FnMut(&Path)) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<_> = rd.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            walk(&p, f);
+        } else {
+            f(&p);
+        }
+    }
+}
