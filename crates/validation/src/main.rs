@@ -31,8 +31,8 @@ fn main() -> ExitCode {
     let mut read_files: BTreeSet<PathBuf> = BTreeSet::new();
     println!("Bulk data: every shared deck read, cross-referenced, written in small/large/free field and read back.");
     println!(
-        "Reference card counts: {} (source per deck in data/bulk_counts.json).\n",
-        "pyNastran read_bdf, or f06_tools/cards.py for COSMIC decks"
+        "Reference card counts: pyNastran read_bdf, or f06_tools/cards.py for COSMIC decks \
+         (source per deck in data/bulk_counts.json).\n"
     );
     println!(
         "{:<66} {:>7} {:>7} {:>5} {:>6} {:>6} {:>9} {:>8}",
