@@ -45,9 +45,8 @@ impl RawCard {
     pub(crate) fn push(&mut self, text: &str, line: u32) {
         let t = text.trim();
         let start = self.text.len() as u32;
-        for c in t.chars() {
-            self.text.push(c.to_ascii_uppercase());
-        }
+        self.text.push_str(t);
+        self.text[start as usize..].make_ascii_uppercase();
         self.slots.push(Slot {
             start,
             len: self.text.len() as u32 - start,

@@ -246,6 +246,26 @@ impl Reader {
             self.include(trimmed, file, line);
             return;
         }
+        if self.section == Section::Bulk {
+            // The hot path: no allocation per line.
+            let w = first_word.as_bytes();
+            if w.len() >= 7 && w[..7].eq_ignore_ascii_case(b"ENDDATA") {
+                self.flush_card();
+                self.section = Section::Done;
+                return;
+            }
+            if first_word.eq_ignore_ascii_case("BEGIN") {
+                let what = trimmed[5..].trim().to_ascii_uppercase();
+                if what.starts_with("BULK") {
+                    self.warn(file, line, "", "BEGIN BULK given again; ignored");
+                } else {
+                    self.error(file, line, "", format!("'BEGIN {what}' (part superelements) is not supported"));
+                }
+                return;
+            }
+            self.bulk_line(text, file, line);
+            return;
+        }
         let upper_word = first_word.to_ascii_uppercase();
         match self.section {
             Section::Start => {
@@ -309,29 +329,7 @@ impl Reader {
                     self.warn(file, line, "", w);
                 }
             }
-            Section::Bulk => {
-                if upper_word.starts_with("ENDDATA") {
-                    self.flush_card();
-                    self.section = Section::Done;
-                    return;
-                }
-                if upper_word == "BEGIN" {
-                    let what = trimmed[5..].trim().to_ascii_uppercase();
-                    if what.starts_with("BULK") {
-                        self.warn(file, line, "", "BEGIN BULK given again; ignored");
-                    } else {
-                        self.error(
-                            file,
-                            line,
-                            "",
-                            format!("'BEGIN {what}' (part superelements) is not supported"),
-                        );
-                    }
-                    return;
-                }
-                self.bulk_line(text, file, line);
-            }
-            Section::Done => {}
+            Section::Bulk | Section::Done => {}
         }
     }
 
@@ -482,8 +480,7 @@ impl Reader {
                 return;
             }
             self.skipping = false;
-            let fname = self.deck.files[file as usize].clone();
-            self.card.start(name, large, &fname, Loc { file, line });
+            self.card.start(name, large, &self.deck.files[file as usize], Loc { file, line });
             self.card_open = true;
             self.card_bad = false;
         }
