@@ -259,7 +259,12 @@ impl Reader {
                 if what.starts_with("BULK") {
                     self.warn(file, line, "", "BEGIN BULK given again; ignored");
                 } else {
-                    self.error(file, line, "", format!("'BEGIN {what}' (part superelements) is not supported"));
+                    self.error(
+                        file,
+                        line,
+                        "",
+                        format!("'BEGIN {what}' (part superelements) is not supported"),
+                    );
                 }
                 return;
             }
@@ -480,7 +485,12 @@ impl Reader {
                 return;
             }
             self.skipping = false;
-            self.card.start(name, large, &self.deck.files[file as usize], Loc { file, line });
+            self.card.start(
+                name,
+                large,
+                &self.deck.files[file as usize],
+                Loc { file, line },
+            );
             self.card_open = true;
             self.card_bad = false;
         }

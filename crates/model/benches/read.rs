@@ -27,19 +27,34 @@ fn reset_peak() {
 
 fn generate(path: &Path, n: usize) -> std::io::Result<()> {
     let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
-    writeln!(w, "$ generated: {n} x {n} grids on a torus of CQUAD4\nBEGIN BULK")?;
+    writeln!(
+        w,
+        "$ generated: {n} x {n} grids on a torus of CQUAD4\nBEGIN BULK"
+    )?;
     writeln!(w, "MAT1    1       7.+10           .33     2700.\nPSHELL  1       1       .002    1               1")?;
     for i in 0..n {
         for j in 0..n {
             let id = i * n + j + 1;
-            writeln!(w, "GRID    {id:<8}        {:<8}{:<8}0.", format!("{:.3}", i as f64 * 0.01), format!("{:.3}", j as f64 * 0.01))?;
+            writeln!(
+                w,
+                "GRID    {id:<8}        {:<8}{:<8}0.",
+                format!("{:.3}", i as f64 * 0.01),
+                format!("{:.3}", j as f64 * 0.01)
+            )?;
         }
     }
     for i in 0..n {
         for j in 0..n {
             let g = |a: usize, b: usize| (a % n) * n + (b % n) + 1;
             let eid = i * n + j + 1;
-            writeln!(w, "CQUAD4  {eid:<8}1       {:<8}{:<8}{:<8}{:<8}", g(i, j), g(i + 1, j), g(i + 1, j + 1), g(i, j + 1))?;
+            writeln!(
+                w,
+                "CQUAD4  {eid:<8}1       {:<8}{:<8}{:<8}{:<8}",
+                g(i, j),
+                g(i + 1, j),
+                g(i + 1, j + 1),
+                g(i, j + 1)
+            )?;
         }
     }
     writeln!(w, "ENDDATA")?;
@@ -73,8 +88,17 @@ fn main() {
             std::hint::black_box(model);
         }
         let min = times.iter().cloned().fold(f64::INFINITY, f64::min);
-        println!("   aeroflutter: median {:.1} ms, min {:.1} ms over 20 runs ({}) -> {}", median(times.clone()), min,
-            if ok { "no errors" } else { "ERRORS" }, if median(times) < 50.0 { "meets target" } else { "MISSES target" });
+        println!(
+            "   aeroflutter: median {:.1} ms, min {:.1} ms over 20 runs ({}) -> {}",
+            median(times.clone()),
+            min,
+            if ok { "no errors" } else { "ERRORS" },
+            if median(times) < 50.0 {
+                "meets target"
+            } else {
+                "MISSES target"
+            }
+        );
         files_for_python.push(pazy.clone());
     } else {
         println!("   SKIPPED: {} not found", pazy.display());
@@ -87,7 +111,11 @@ fn main() {
     if !big.is_file() {
         let t = Instant::now();
         generate(&big, 1000).expect("generate");
-        println!("   generated {} in {:.1} s", big.display(), t.elapsed().as_secs_f64());
+        println!(
+            "   generated {} in {:.1} s",
+            big.display(),
+            t.elapsed().as_secs_f64()
+        );
     }
     let bytes = std::fs::metadata(&big).expect("size").len() as f64;
     let mut rates = Vec::new();
@@ -99,7 +127,10 @@ fn main() {
         let deck = aeroflutter_bulk::read_file(&big).expect("read");
         let secs = t.elapsed().as_secs_f64();
         let peak = status_kib("VmHWM:").saturating_sub(rss0) as f64 * 1024.0;
-        assert_eq!((deck.bulk.grids.len(), deck.bulk.cquad4s.len()), (1_000_000, 1_000_000));
+        assert_eq!(
+            (deck.bulk.grids.len(), deck.bulk.cquad4s.len()),
+            (1_000_000, 1_000_000)
+        );
         assert!(!deck.has_errors());
         let rate = bytes / secs / 1e6;
         rates.push(rate);
@@ -108,15 +139,28 @@ fn main() {
         if run == 2 {
             let t = Instant::now();
             let (model, _) = aeroflutter_model::build(&deck);
-            println!("   cross-reference of the 2,000,000 cards: {:.2} s", t.elapsed().as_secs_f64());
+            println!(
+                "   cross-reference of the 2,000,000 cards: {:.2} s",
+                t.elapsed().as_secs_f64()
+            );
             std::hint::black_box(model);
         }
         drop(deck);
     }
     let r = median(rates);
-    println!("   aeroflutter: median {r:.0} MB/s -> {}; peak {peak_ratio:.2}x file -> {}",
-        if r >= 100.0 { "meets target" } else { "MISSES target" },
-        if peak_ratio < 3.0 { "meets target" } else { "MISSES target" });
+    println!(
+        "   aeroflutter: median {r:.0} MB/s -> {}; peak {peak_ratio:.2}x file -> {}",
+        if r >= 100.0 {
+            "meets target"
+        } else {
+            "MISSES target"
+        },
+        if peak_ratio < 3.0 {
+            "meets target"
+        } else {
+            "MISSES target"
+        }
+    );
     files_for_python.push(big);
 
     println!("== 3. pyNastran read_bdf on the same files");
@@ -125,8 +169,14 @@ fn main() {
         return;
     }
     let script = workspace.join("bench/pynastran_read.py");
-    match std::process::Command::new("python3").arg(&script).args(&files_for_python).status() {
+    match std::process::Command::new("python3")
+        .arg(&script)
+        .args(&files_for_python)
+        .status()
+    {
         Ok(s) if s.success() => {}
-        Ok(_) | Err(_) => println!("   SKIPPED: python3 with pyNastran not available (pip install pyNastran)"),
+        Ok(_) | Err(_) => {
+            println!("   SKIPPED: python3 with pyNastran not available (pip install pyNastran)")
+        }
     }
 }
