@@ -43,13 +43,40 @@ impl RawCard {
 
     /// Appends one data field (untrimmed text allowed).
     pub(crate) fn push(&mut self, text: &str, line: u32) {
-        let t = text.trim();
+        let t = text.trim_ascii();
         let start = self.text.len() as u32;
         self.text.push_str(t);
         self.text[start as usize..].make_ascii_uppercase();
         self.slots.push(Slot {
             start,
             len: self.text.len() as u32 - start,
+            line,
+        });
+    }
+
+    /// Appends a whole line's text (upper-cased) to the card's buffer; its fields are then added with
+    /// [`RawCard::push_range`]. Returns the offset of the line in the buffer.
+    pub(crate) fn add_line(&mut self, line_text: &str) -> usize {
+        let base = self.text.len();
+        self.text.push_str(line_text);
+        self.text[base..].make_ascii_uppercase();
+        base
+    }
+
+    /// Adds the field at bytes `a..b` of the line added at `base`, without its surrounding blanks.
+    pub(crate) fn push_range(&mut self, base: usize, a: usize, b: usize, line: u32) {
+        let bytes = &self.text.as_bytes()[base + a..base + b];
+        let start = bytes
+            .iter()
+            .position(|c| !c.is_ascii_whitespace())
+            .unwrap_or(bytes.len());
+        let end = bytes
+            .iter()
+            .rposition(|c| !c.is_ascii_whitespace())
+            .map_or(start, |e| e + 1);
+        self.slots.push(Slot {
+            start: (base + a + start) as u32,
+            len: (end - start) as u32,
             line,
         });
     }

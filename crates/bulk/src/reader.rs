@@ -495,14 +495,29 @@ impl Reader {
             self.card_bad = false;
         }
         let width = if large { 4 } else { 8 };
+        let base = self.card.add_line(text);
         if free {
-            let mut toks = text.split(',').skip(1);
+            // Field k of the line lies between commas k and k + 1.
+            let mut bounds = text.match_indices(',').map(|(i, _)| i);
+            let mut start = match bounds.next() {
+                Some(i) => i + 1,
+                None => text.len(),
+            };
             for _ in 0..width {
-                let t = toks.next().unwrap_or("");
-                self.card.push(t, line);
+                let end = bounds.next().unwrap_or(text.len());
+                let end = end.max(start);
+                self.card
+                    .push_range(base, start.min(text.len()), end.min(text.len()), line);
+                start = end + 1;
             }
-            let _continuation_marker = toks.next();
-            if toks.any(|t| !t.trim().is_empty()) {
+            // What follows is the continuation marker (field 10), then nothing.
+            let rest = if start <= text.len() {
+                &text[start..]
+            } else {
+                ""
+            };
+            let extra = rest.split(',').skip(1).any(|t| !t.trim().is_empty());
+            if extra {
                 self.card_bad = true;
                 let label = self.card.label();
                 self.error(
@@ -518,7 +533,7 @@ impl Reader {
             for k in 0..width {
                 let a = (8 + k * w).min(end);
                 let b = (8 + (k + 1) * w).min(end);
-                self.card.push(&text[a..b], line);
+                self.card.push_range(base, a, b, line);
             }
         }
     }
@@ -599,12 +614,11 @@ fn clean_line(bytes: &[u8], out: &mut String) {
             break;
         }
     }
-    if let Some(p) = b.iter().position(|&c| c == b'$') {
+    if b.contains(&b'$') {
+        let p = b.iter().position(|&c| c == b'$').unwrap_or(b.len());
         b = &b[..p];
     }
-    let simple = b.iter().all(|&c| c.is_ascii() && c != b'\t' && c != 0);
-    if simple {
-        // SAFETY-free: ASCII is valid UTF-8.
+    if b.is_ascii() && !b.contains(&b'\t') && !b.contains(&0) {
         out.push_str(std::str::from_utf8(b).unwrap_or(""));
         return;
     }

@@ -61,6 +61,54 @@ pub fn parse_int(text: &str) -> Option<i64> {
     Some(if neg { -v } else { v })
 }
 
+/// Powers of ten that are exact in an f64.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Clinger's fast path: with at most 15 significant digits and a decimal exponent of at most 22 in
+/// magnitude, m × 10^e (or m / 10^-e) is one correctly rounded IEEE operation on exact operands,
+/// so it equals the correctly rounded value of the decimal text. None outside that range.
+fn fast_real(neg: bool, mantissa: &[u8], exp: i32) -> Option<f64> {
+    let mut m: u64 = 0;
+    let mut digits = 0;
+    let mut frac = 0i32;
+    let mut after_dot = false;
+    for &c in mantissa {
+        if c == b'.' {
+            after_dot = true;
+            continue;
+        }
+        if m == 0 && c == b'0' {
+            if after_dot {
+                frac += 1;
+            }
+            continue; // leading zeros do not count as significant digits
+        }
+        digits += 1;
+        if digits > 15 {
+            return None;
+        }
+        m = m * 10 + u64::from(c - b'0');
+        if after_dot {
+            frac += 1;
+        }
+    }
+    let e = exp - frac;
+    let x = m as f64;
+    let v = if m == 0 {
+        0.0
+    } else if (0..=22).contains(&e) {
+        x * POW10[e as usize]
+    } else if (-22..0).contains(&e) {
+        x / POW10[(-e) as usize]
+    } else {
+        return None;
+    };
+    Some(if neg { -v } else { v })
+}
+
 /// A Nastran real: `[sign] mantissa [exponent]`, where the mantissa holds a decimal point or the
 /// exponent is present, and the exponent is `E`/`D` with an optional sign, or a bare sign (`7.175-2`).
 /// Integers are not reals here; callers that accept both try [`parse_int`] first.
@@ -85,9 +133,13 @@ pub fn parse_real(text: &str) -> Option<f64> {
         return None;
     }
     let mant_end = i;
+    let neg = b[0] == b'-';
     if i == b.len() {
         // No exponent: a real needs its decimal point.
-        return if dot { text.parse().ok() } else { None };
+        if !dot {
+            return None;
+        }
+        return fast_real(neg, &b[mant_start..mant_end], 0).or_else(|| text.parse().ok());
     }
     // Exponent: E/D with optional sign, or a bare sign.
     let mut plain = true; // can Rust's parser take the text as it is?
@@ -107,6 +159,13 @@ pub fn parse_real(text: &str) -> Option<f64> {
     let exp_digits = b.len() - i;
     if exp_digits == 0 || exp_digits > 4 || !b[i..].iter().all(u8::is_ascii_digit) {
         return None;
+    }
+    let mut exp: i32 = b[i..].iter().fold(0, |a, &c| a * 10 + i32::from(c - b'0'));
+    if b[exp_start] == b'-' {
+        exp = -exp;
+    }
+    if let Some(x) = fast_real(neg, &b[mant_start..mant_end], exp) {
+        return Some(x);
     }
     if plain {
         return text.parse().ok();
@@ -273,6 +332,38 @@ mod tests {
             "1.E+123456",
         ] {
             assert_eq!(parse_real(bad), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn fast_path_equals_the_full_parser() {
+        for t in [
+            "1.5",
+            "-0.004566",
+            ".0014366",
+            "1.2124-4",
+            "4.3444-5",
+            "2.307-10",
+            "123456789012345.",
+            "0.000001",
+            "1.+22",
+            "9.99999999999999-22",
+            "1.0",
+            "-0.",
+            "000.500",
+            "7.175-2",
+            "1.D-3",
+            "3.14159265358979",
+        ] {
+            let s = t.replace('D', "e");
+            let s = if s.contains('e') {
+                s
+            } else if let Some(p) = s[1..].find(['+', '-']) {
+                format!("{}e{}", &s[..p + 1], &s[p + 1..])
+            } else {
+                s
+            };
+            assert_eq!(parse_real(t), s.parse::<f64>().ok(), "{t} ({s})");
         }
     }
 

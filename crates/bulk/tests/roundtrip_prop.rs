@@ -170,3 +170,25 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Nastran reals read exactly as the full decimal parser reads the same number.
+    #[test]
+    fn nastran_reals_parse_exactly(int in "[0-9]{0,9}", frac in "[0-9]{0,9}", e in -40i32..40, form in 0usize..4, neg in any::<bool>()) {
+        prop_assume!(!(int.is_empty() && frac.is_empty()));
+        let sign = if neg { "-" } else { "" };
+        let mant = format!("{sign}{int}.{frac}");
+        let esign = if e < 0 { "-" } else { "+" };
+        let text = match form {
+            0 => mant.clone(),
+            1 => format!("{mant}{esign}{}", e.abs()),
+            2 => format!("{mant}D{e}"),
+            _ => format!("{mant}E{e}"),
+        };
+        let std_text = if form == 0 { format!("{mant}e0") } else { format!("{mant}e{e}") };
+        let expected: f64 = std_text.parse().unwrap();
+        prop_assert_eq!(aeroflutter_bulk::value::parse_real(&text), Some(expected), "{}", text);
+    }
+}

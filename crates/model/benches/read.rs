@@ -27,10 +27,8 @@ fn reset_peak() {
 
 fn generate(path: &Path, n: usize) -> std::io::Result<()> {
     let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
-    writeln!(
-        w,
-        "$ generated: {n} x {n} grids on a torus of CQUAD4\nBEGIN BULK"
-    )?;
+    // Bulk data only, as an INCLUDE file would be (pyNastran reads it with punch=True).
+    writeln!(w, "$ generated: {n} x {n} grids on a torus of CQUAD4")?;
     writeln!(w, "MAT1    1       7.+10           .33     2700.\nPSHELL  1       1       .002    1               1")?;
     for i in 0..n {
         for j in 0..n {
