@@ -455,16 +455,88 @@ impl FieldSpec for ThetaMcid {
     }
 }
 
-/// Reads a list of integers from `from` to the last field, skipping blanks, with `a THRU b` expanded
-/// when `thru` is set. A range of more than 50 million IDs is an error, not an allocation.
-pub fn read_id_list(
-    c: &RawCard,
-    from: usize,
-    name: &str,
-    thru: bool,
-) -> Result<Vec<i32>, Diagnostic> {
-    let mut out: Vec<i32> = Vec::new();
+/// A list of IDs kept as runs of consecutive IDs, so that `1 THRU 10000000` costs one entry.
+/// Consecutive IDs always merge into one run: `1 2 3` and `1 THRU 3` are the same list.
+#[derive(Clone, PartialEq, Eq, Default)]
+pub struct IdList {
+    runs: Vec<(i32, i32)>,
+}
+
+impl IdList {
+    pub fn push(&mut self, id: i32) {
+        self.push_range(id, id);
+    }
+
+    /// Appends `a..=b` (nothing when b < a).
+    pub fn push_range(&mut self, a: i32, b: i32) {
+        if b < a {
+            return;
+        }
+        match self.runs.last_mut() {
+            Some(last) if last.1 < i32::MAX && a == last.1 + 1 => last.1 = b,
+            _ => self.runs.push((a, b)),
+        }
+    }
+
+    /// The IDs in the order given.
+    pub fn iter(&self) -> impl Iterator<Item = i32> + '_ {
+        self.runs.iter().flat_map(|&(a, b)| a..=b)
+    }
+
+    /// The runs `(first, last)`, inclusive.
+    pub fn runs(&self) -> &[(i32, i32)] {
+        &self.runs
+    }
+
+    pub fn len(&self) -> usize {
+        self.runs
+            .iter()
+            .map(|&(a, b)| (i64::from(b) - i64::from(a) + 1) as usize)
+            .sum()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.runs.is_empty()
+    }
+
+    pub fn contains(&self, id: i32) -> bool {
+        self.runs.iter().any(|&(a, b)| (a..=b).contains(&id))
+    }
+
+    pub fn to_vec(&self) -> Vec<i32> {
+        self.iter().collect()
+    }
+}
+
+impl fmt::Debug for IdList {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut l = f.debug_list();
+        for &(a, b) in &self.runs {
+            if a == b {
+                l.entry(&a);
+            } else {
+                l.entry(&format_args!("{a} THRU {b}"));
+            }
+        }
+        l.finish()
+    }
+}
+
+impl FromIterator<i32> for IdList {
+    fn from_iter<I: IntoIterator<Item = i32>>(iter: I) -> Self {
+        let mut l = IdList::default();
+        for i in iter {
+            l.push(i);
+        }
+        l
+    }
+}
+
+/// Reads the IDs from `from` to the last field, skipping blanks, with `a THRU b` ranges.
+pub fn read_id_runs(c: &RawCard, from: usize, name: &str) -> Result<IdList, Diagnostic> {
+    let mut out = IdList::default();
     let last = c.last_nonblank();
+    let mut prev: Option<i32> = None;
     let mut s = from;
     while s <= last {
         let t = c.text(s);
@@ -472,34 +544,30 @@ pub fn read_id_list(
             s += 1;
             continue;
         }
-        if thru && t == "THRU" {
-            let Some(&a) = out.last() else {
+        if t == "THRU" {
+            let Some(a) = prev else {
                 return Err(c.field_error(s, name, "THRU must follow a first ID"));
             };
-            let b = c.opt_int(s + 1, name)?;
-            let Some(b) = b else {
+            let Some(b) = c.opt_int(s + 1, name)? else {
                 return Err(c.field_error(s + 1, name, "THRU must be followed by a last ID"));
             };
-            if b < a {
+            if b <= a {
                 return Err(c.field_error(
                     s + 1,
                     name,
-                    format!("THRU range {a} THRU {b} runs backwards"),
+                    format!("THRU range {a} THRU {b} does not run upwards"),
                 ));
             }
-            if i64::from(b) - i64::from(a) > 50_000_000 {
-                return Err(c.field_error(
-                    s + 1,
-                    name,
-                    format!("THRU range {a} THRU {b} is too long"),
-                ));
-            }
-            out.extend(a + 1..=b);
+            out.push_range(a + 1, b);
+            prev = None;
             s += 2;
             continue;
         }
         match c.opt_int(s, name)? {
-            Some(v) if v > 0 => out.push(v),
+            Some(v) if v > 0 => {
+                out.push(v);
+                prev = Some(v);
+            }
             Some(v) => {
                 return Err(c.field_error(s, name, format!("expected an ID > 0, found {v}")))
             }
@@ -508,6 +576,57 @@ pub fn read_id_list(
         s += 1;
     }
     Ok(out)
+}
+
+/// Reads a list of IDs from `from` to the last field, skipping blanks (no THRU).
+pub fn read_id_list(c: &RawCard, from: usize, name: &str) -> Result<Vec<i32>, Diagnostic> {
+    let mut out = Vec::new();
+    for s in from..=c.last_nonblank() {
+        match c.opt_int(s, name)? {
+            Some(v) if v > 0 => out.push(v),
+            Some(v) => {
+                return Err(c.field_error(s, name, format!("expected an ID > 0, found {v}")))
+            }
+            None => {}
+        }
+    }
+    Ok(out)
+}
+
+/// How a list with runs is written back.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Thru {
+    /// `THRU` anywhere in the list (SET1, AELIST, RBE2), never in the first or last data field of a line.
+    Mixed,
+    /// Only the alternate form `G1 THRU G2` as the whole list (SPC1, ASET1); otherwise every ID.
+    WholeList,
+}
+
+/// Appends the IDs of `list` to `out` (whose length is the number of slots written so far).
+pub(crate) fn push_id_list(out: &mut Vec<Value>, list: &IdList, thru: Thru) {
+    let int = |i: i32| Value::Int(i64::from(i));
+    let runs = list.runs();
+    if thru == Thru::WholeList && runs.len() == 1 && runs[0].1 - runs[0].0 >= 2 {
+        out.extend([int(runs[0].0), Value::Char("THRU".into()), int(runs[0].1)]);
+        return;
+    }
+    for &(a, b) in runs {
+        let mut next = a;
+        if thru == Thru::Mixed {
+            // The next value goes to data position p (1-8) of its line; "x THRU b" needs p <= 6.
+            while i64::from(b) - i64::from(next) >= 3 && out.len() % 8 >= 6 {
+                out.push(int(next));
+                next += 1;
+            }
+            if i64::from(b) - i64::from(next) >= 3 {
+                out.extend([int(next), Value::Char("THRU".into()), int(b)]);
+                continue;
+            }
+        }
+        for i in next..=b {
+            out.push(int(i));
+        }
+    }
 }
 
 /// Reads the reals from `from` to the last field (blanks skipped).

@@ -55,8 +55,12 @@ fn formats_deck_reads_every_feature() {
     assert!(b.grids.iter().all(|g| g.id != 99));
     assert_eq!(b.grids.len(), 9);
     // Continuations joined by position, labels that do not match; THRU expanded.
-    assert_eq!(b.set1s[0].ids, vec![1, 2, 3, 4, 5, 1001, 1002, 1003, 1004]);
-    assert_eq!(b.spc1s[0].grids, vec![1, 2]);
+    assert_eq!(
+        b.set1s[0].ids.to_vec(),
+        vec![1, 2, 3, 4, 5, 1001, 1002, 1003, 1004]
+    );
+    assert_eq!(b.set1s[0].ids.runs(), &[(1, 5), (1001, 1004)]);
+    assert_eq!(b.spc1s[0].grids.to_vec(), vec![1, 2]);
     // Small parent, free continuation, large continuation in one card.
     assert_eq!(b.flfacts[0].values, vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]);
     let v = &b.flfacts[1].values;
@@ -71,7 +75,7 @@ fn formats_deck_reads_every_feature() {
     let m = &b.mat1s[0];
     assert_eq!(
         (m.e, m.g, m.nu, m.rho),
-        (Some(7.0e10), Some(2.6e10), Some(0.33), 2700.0)
+        (Some(7.0e10), Some(2.63e10), Some(0.33), 2700.0)
     );
     assert_eq!(b.flutters[1].eps, 1e-4);
     assert_eq!(b.tabdmp1s[0].points, vec![(0.0, 0.02), (1000.0, 0.03)]);
@@ -95,7 +99,7 @@ fn bad_deck_reports_every_error_with_file_line_card_and_field() {
         "bad.bdf:13: CAERO1 1001, field 2 (EXTRA): CAERO1 has 16 data fields; this field holds '7' beyond the last one",
         "bad.bdf:14: '123' is not a card name",
         "bad.bdf:15: GRID 3: a free-field line holds at most 8 data fields and a continuation marker",
-        "bad.bdf:16: MAT1 1, field 5 (NU): Poisson's ratio must be in [-1, 0.5), found 0.7",
+        "bad.bdf:16: MAT1 1, field 5 (NU): Poisson's ratio must be in (-1, 0.5], found 0.7",
         "bad.bdf:17: EIGRL 1, field 5 (ND): ND must be > 0",
     ];
     assert_eq!(got, want);

@@ -192,3 +192,50 @@ proptest! {
         prop_assert_eq!(aeroflutter_bulk::value::parse_real(&text), Some(expected), "{}", text);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Lists with THRU runs read back unchanged in every format, and THRU is never written in the
+    /// first or last data field of a line (where MSC Nastran does not allow it).
+    #[test]
+    fn id_runs_write_thru_where_nastran_allows_it(
+        runs in prop::collection::vec((1i32..1000, 0i32..20), 1..12), f in 0usize..3, card in 0usize..4,
+    ) {
+        use aeroflutter_bulk::cards::*;
+        let mut next = 1;
+        let mut values = vec![Value::Int(7)];
+        let name = ["SET1", "AELIST", "SPC1", "RBE2"][card];
+        if name == "SPC1" { values.push(Value::Int(123)); }
+        if name == "RBE2" { values = vec![Value::Int(7), Value::Int(99_999_999), Value::Int(123456)]; }
+        for (gap, len) in runs {
+            let a = next + gap;
+            values.push(Value::Int(a.into()));
+            if len > 0 {
+                values.push(Value::Char("THRU".into()));
+                values.push(Value::Int((a + len).into()));
+            }
+            next = a + len + 1;
+        }
+        let format = [Format::Small, Format::Large, Format::Free][f];
+        match name {
+            "SET1" => typed_round_trip::<Set1>(&values, format)?,
+            "AELIST" => typed_round_trip::<Aelist>(&values, format)?,
+            "SPC1" => typed_round_trip::<Spc1>(&values, format)?,
+            _ => typed_round_trip::<Rbe2>(&values, format)?,
+        }
+        let raw = RawCard::from_values(name, &values);
+        let vals = match name {
+            "SET1" => Set1::from_raw(&raw, &mut Vec::new()).unwrap().to_values(),
+            "AELIST" => Aelist::from_raw(&raw, &mut Vec::new()).unwrap().to_values(),
+            "SPC1" => Spc1::from_raw(&raw, &mut Vec::new()).unwrap().to_values(),
+            _ => Rbe2::from_raw(&raw, &mut Vec::new()).unwrap().to_values(),
+        };
+        for (i, v) in vals.iter().enumerate() {
+            if *v == Value::Char("THRU".into()) {
+                let pos = i % 8 + 1;
+                prop_assert!((2..=7).contains(&pos), "THRU at data position {} of its line: {:?}", pos, vals);
+            }
+        }
+    }
+}

@@ -8,7 +8,7 @@ mod refs;
 
 pub use coord::{CoordKind, CoordSys, Vec3};
 
-use aeroflutter_bulk::spec::Dofs;
+use aeroflutter_bulk::spec::{Dofs, IdList};
 use aeroflutter_bulk::{Deck, Diagnostic, Loc};
 use std::collections::{BTreeMap, HashMap};
 
@@ -38,8 +38,8 @@ pub struct Model {
     /// Grids in ascending ID order.
     pub grids: Vec<GridPoint>,
     grid_index: HashMap<i32, usize>,
-    /// SET1 lists, THRU expanded.
-    pub sets: BTreeMap<i32, Vec<i32>>,
+    /// SET1 lists (THRU ranges kept as runs; iterate them with `IdList::iter`).
+    pub sets: BTreeMap<i32, IdList>,
 }
 
 impl Model {

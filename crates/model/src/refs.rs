@@ -3,7 +3,7 @@
 use crate::coord::{CoordKind, CoordSys, Vec3};
 use crate::GridPoint;
 use aeroflutter_bulk::raw::RawCard;
-use aeroflutter_bulk::spec::{Dofs, Orientation};
+use aeroflutter_bulk::spec::{Dofs, IdList, Orientation};
 use aeroflutter_bulk::{Card, Deck, Diagnostic, Entry, Loc};
 use std::collections::{BTreeMap, HashMap};
 
@@ -507,9 +507,7 @@ impl<'a> Checker<'a> {
         for e in &b.rbe2s {
             let l = label("RBE2", e.eid);
             self.need(Ns::Grid, e.gn, e.loc, &l, 2, "GN");
-            for (k, &g) in e.gm.iter().enumerate() {
-                self.need(Ns::Grid, g, e.loc, &l, 4 + k, "GM");
-            }
+            self.grid_list(e.loc, &l, &e.gm, 4);
         }
         for e in &b.rbe3s {
             let l = label("RBE3", e.eid);
@@ -596,27 +594,33 @@ impl<'a> Checker<'a> {
         }
     }
 
-    /// A grid list: missing grids reported together in one message.
-    fn grid_list(&mut self, loc: Loc, card: &str, grids: &[i32], slot: usize) {
-        let missing: Vec<i32> = grids
-            .iter()
-            .copied()
-            .filter(|g| self.get(Ns::Grid, *g).is_none())
-            .collect();
-        if !missing.is_empty() {
-            let shown: Vec<String> = missing.iter().take(10).map(i32::to_string).collect();
-            let more = if missing.len() > 10 {
-                format!(" and {} more", missing.len() - 10)
+    /// A grid list: missing grids reported together in one message (the first ten by ID, and a count).
+    fn grid_list(&mut self, loc: Loc, card: &str, grids: &IdList, slot: usize) {
+        let mut shown: Vec<String> = Vec::new();
+        let mut missing = 0usize;
+        for g in grids.iter() {
+            if self.get(Ns::Grid, g).is_none() {
+                missing += 1;
+                if shown.len() < 10 {
+                    shown.push(g.to_string());
+                }
+            }
+        }
+        if missing > 0 {
+            let more = if missing > shown.len() {
+                format!(" and {} more", missing - shown.len())
             } else {
                 String::new()
             };
             let f = self.file(loc);
+            let what = if missing == 1 { "grid" } else { "grids" };
+            let verb = if missing == 1 { "is" } else { "are" };
             self.diags.push(
                 Diagnostic::error(
                     &f,
                     loc.line,
                     card,
-                    format!("grids {}{more} are not defined", shown.join(", ")),
+                    format!("{what} {}{more} {verb} not defined", shown.join(", ")),
                 )
                 .with_field(RawCard::field_number(slot), "G"),
             );
@@ -841,20 +845,22 @@ impl<'a> Checker<'a> {
     fn spline_set(&mut self, setg: i32, loc: Loc, card: &str, set2_allowed: bool) {
         let b = &self.deck.bulk;
         if let Some(d) = self.get(Ns::Set1, setg).copied() {
-            let ids = b.set1s[d.idx].ids.clone();
-            let missing: Vec<i32> = ids
-                .into_iter()
+            let missing: Vec<i32> = b.set1s[d.idx]
+                .ids
+                .iter()
                 .filter(|g| self.get(Ns::Grid, *g).is_none())
+                .take(1_000)
                 .collect();
             if !missing.is_empty() {
                 self.error(
                     loc,
                     card,
                     format!(
-                        "SET1 {setg} (at {}:{}) lists {} grids that are not defined, first {}",
+                        "SET1 {setg} (at {}:{}) lists grids that are not defined ({}{} of them), first {}",
                         self.file(d.loc),
                         d.loc.line,
                         missing.len(),
+                        if missing.len() == 1_000 { " or more" } else { "" },
                         missing[0]
                     ),
                 );

@@ -148,7 +148,7 @@ impl Card for Paero1 {
             }
             Ok(Paero1 {
                 pid: Id::read(c, 1, "PID", None)?,
-                bodies: read_id_list(c, 2, "B", false)?,
+                bodies: read_id_list(c, 2, "B")?,
             })
         };
         go().map_err(|e| vec![e])
@@ -370,7 +370,7 @@ card! {
 pub struct Set1 {
     pub sid: i32,
     pub skin: bool,
-    pub ids: Vec<i32>,
+    pub ids: IdList,
 }
 
 impl Card for Set1 {
@@ -378,7 +378,7 @@ impl Card for Set1 {
     fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
         let go = || -> Result<Self, Diagnostic> {
             let skin = c.text(2) == "SKIN";
-            let ids = read_id_list(c, if skin { 3 } else { 2 }, "ID", true)?;
+            let ids = read_id_runs(c, if skin { 3 } else { 2 }, "ID")?;
             if ids.is_empty() {
                 return Err(c.field_error(2, "ID1", "the set is empty"));
             }
@@ -395,7 +395,7 @@ impl Card for Set1 {
         if self.skin {
             out.push(Value::Char("SKIN".into()));
         }
-        push_ids(&mut out, &self.ids);
+        push_id_list(&mut out, &self.ids, Thru::Mixed);
         out
     }
 }
@@ -412,14 +412,14 @@ card! {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aelist {
     pub sid: i32,
-    pub elements: Vec<i32>,
+    pub elements: IdList,
 }
 
 impl Card for Aelist {
     const NAME: &'static str = "AELIST";
     fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
         let go = || -> Result<Self, Diagnostic> {
-            let elements = read_id_list(c, 2, "E", true)?;
+            let elements = read_id_runs(c, 2, "E")?;
             if elements.is_empty() {
                 return Err(c.field_error(2, "E1", "the list is empty"));
             }
@@ -432,7 +432,7 @@ impl Card for Aelist {
     }
     fn to_values(&self) -> Vec<Value> {
         let mut out = vec![Value::Int(self.sid.into())];
-        push_ids(&mut out, &self.elements);
+        push_id_list(&mut out, &self.elements, Thru::Mixed);
         out
     }
 }

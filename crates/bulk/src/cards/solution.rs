@@ -27,14 +27,14 @@ card! {
 pub struct Spc1 {
     pub sid: i32,
     pub c: Dofs,
-    pub grids: Vec<i32>,
+    pub grids: IdList,
 }
 
 impl Card for Spc1 {
     const NAME: &'static str = "SPC1";
     fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
         let go = || -> Result<Self, Diagnostic> {
-            let grids = read_id_list(c, 3, "G", true)?;
+            let grids = read_id_runs(c, 3, "G")?;
             if grids.is_empty() {
                 return Err(c.field_error(3, "G1", "at least one grid is required"));
             }
@@ -48,7 +48,7 @@ impl Card for Spc1 {
     }
     fn to_values(&self) -> Vec<Value> {
         let mut out = vec![Value::Int(self.sid.into()), Value::Int(self.c.to_int())];
-        push_ids(&mut out, &self.grids);
+        push_id_list(&mut out, &self.grids, Thru::WholeList);
         out
     }
 }
@@ -67,7 +67,7 @@ macro_rules! id_list_card {
             const NAME: &'static str = $name;
             fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
                 let go = || -> Result<Self, Diagnostic> {
-                    let $list = read_id_list(c, 2, $lname, false)?;
+                    let $list = read_id_list(c, 2, $lname)?;
                     if $list.is_empty() {
                         return Err(c.field_error(2, concat!($lname, "1"), "at least one set is required"));
                     }
@@ -93,14 +93,14 @@ id_list_card!(
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aset1 {
     pub c: Dofs,
-    pub grids: Vec<i32>,
+    pub grids: IdList,
 }
 
 impl Card for Aset1 {
     const NAME: &'static str = "ASET1";
     fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
         let go = || -> Result<Self, Diagnostic> {
-            let grids = read_id_list(c, 2, "G", true)?;
+            let grids = read_id_runs(c, 2, "G")?;
             if grids.is_empty() {
                 return Err(c.field_error(2, "G1", "at least one grid is required"));
             }
@@ -113,7 +113,7 @@ impl Card for Aset1 {
     }
     fn to_values(&self) -> Vec<Value> {
         let mut out = vec![Value::Int(self.c.to_int())];
-        push_ids(&mut out, &self.grids);
+        push_id_list(&mut out, &self.grids, Thru::WholeList);
         out
     }
 }

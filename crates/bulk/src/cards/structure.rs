@@ -687,14 +687,40 @@ card! {
             return Err(raw.field_error(2, "E", "E and G may not both be blank"));
         }
         if let Some(nu) = card.nu {
-            if !(-1.0..0.5).contains(&nu) {
-                return Err(raw.field_error(4, "NU", format!("Poisson's ratio must be in [-1, 0.5), found {nu}")));
+            if !(nu > -1.0 && nu <= 0.5) {
+                return Err(raw.field_error(4, "NU", format!("Poisson's ratio must be in (-1, 0.5], found {nu}")));
+            }
+            if nu < 0.0 {
+                warn.push(raw.card_warning(format!("implausible Poisson's ratio {nu} < 0")).with_field(5, "NU"));
             }
         }
         if card.e.is_some_and(|e| e < 0.0) || card.g.is_some_and(|g| g < 0.0) {
             return Err(raw.field_error(2, "E", "E and G must be >= 0"));
         }
+        if let (Some(e), Some(g), Some(nu)) = (card.e, card.g, card.nu) {
+            if g > 0.0 && (1.0 - e / (2.0 * (1.0 + nu) * g)).abs() > 0.01 {
+                warn.push(raw.card_warning(format!(
+                    "implausible data: E = {e}, G = {g} and NU = {nu} do not satisfy E = 2(1 + NU)G within 1%; all three are used as given"
+                )));
+            }
+        }
         Ok(())
+    }
+}
+
+impl Mat1 {
+    /// (E, G, ν) with Nastran's rules for blanks (MSC QRG, MAT1 remarks): one blank value follows from
+    /// E = 2(1 + ν)G; when only E or only G is given, the two others are 0.
+    pub fn moduli(&self) -> (f64, f64, f64) {
+        match (self.e, self.g, self.nu) {
+            (Some(e), Some(g), Some(nu)) => (e, g, nu),
+            (Some(e), Some(g), None) => (e, g, if g > 0.0 { e / (2.0 * g) - 1.0 } else { 0.0 }),
+            (Some(e), None, Some(nu)) => (e, e / (2.0 * (1.0 + nu)), nu),
+            (None, Some(g), Some(nu)) => (2.0 * (1.0 + nu) * g, g, nu),
+            (Some(e), None, None) => (e, 0.0, 0.0),
+            (None, Some(g), None) => (0.0, g, 0.0),
+            (None, None, _) => (0.0, 0.0, self.nu.unwrap_or(0.0)), // rejected on reading
+        }
     }
 }
 
@@ -861,7 +887,7 @@ pub struct Rbe2 {
     pub eid: i32,
     pub gn: i32,
     pub cm: Dofs,
-    pub gm: Vec<i32>,
+    pub gm: IdList,
     pub alpha: f64,
     pub tref: f64,
 }
@@ -873,12 +899,11 @@ impl Card for Rbe2 {
             // The grid list ends at the first real: ALPHA, then TREF.
             let last = c.last_nonblank();
             let end = (4..=last).find(|&s| crate::value::parse_real(c.text(s)).is_some());
-            let mut gm = Vec::new();
             let mut thru_card = c.clone();
             if let Some(e) = end {
                 thru_card.truncate(e - 1);
             }
-            gm.extend(read_id_list(&thru_card, 4, "GM", true)?);
+            let gm = read_id_runs(&thru_card, 4, "GM")?;
             let (alpha, tref) = match end {
                 Some(e) => (
                     c.opt_real(e, "ALPHA")?.unwrap_or(0.0),
@@ -890,9 +915,9 @@ impl Card for Rbe2 {
                 return Err(c.field_error(4, "GM1", "at least one dependent grid is required"));
             }
             let gn = crate::spec::Id::read(c, 2, "GN", None)?;
-            if let Some(p) = gm.iter().position(|&g| g == gn) {
+            if gm.contains(gn) {
                 return Err(c.field_error(
-                    4 + p,
+                    4,
                     "GM",
                     format!("grid {gn} is both independent and dependent"),
                 ));
@@ -914,7 +939,7 @@ impl Card for Rbe2 {
             Value::Int(self.gn.into()),
             Value::Int(self.cm.to_int()),
         ];
-        crate::spec::push_ids(&mut out, &self.gm);
+        push_id_list(&mut out, &self.gm, Thru::Mixed);
         if self.alpha != 0.0 || self.tref != 0.0 {
             out.extend([Value::Real(self.alpha), Value::Real(self.tref)]);
         }
@@ -1092,5 +1117,54 @@ impl Rbar {
         }
         let d = |x: Option<Dofs>| x.unwrap_or_default();
         ([d(self.cna), d(self.cnb)], [d(self.cma), d(self.cmb)])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mat1(e: Option<f64>, g: Option<f64>, nu: Option<f64>) -> Mat1 {
+        Mat1 {
+            mid: 1,
+            e,
+            g,
+            nu,
+            rho: 0.0,
+            a: 0.0,
+            tref: 0.0,
+            ge: 0.0,
+            st: None,
+            sc: None,
+            ss: None,
+            mcsid: None,
+        }
+    }
+
+    #[test]
+    fn mat1_blank_moduli_follow_nastran() {
+        assert_eq!(mat1(Some(2.6), None, Some(0.3)).moduli(), (2.6, 1.0, 0.3));
+        assert_eq!(mat1(None, Some(1.0), Some(0.3)).moduli(), (2.6, 1.0, 0.3));
+        let (_, _, nu) = mat1(Some(2.6), Some(1.0), None).moduli();
+        assert!((nu - 0.3).abs() < 1e-12);
+        assert_eq!(mat1(Some(7.0), None, None).moduli(), (7.0, 0.0, 0.0));
+        assert_eq!(mat1(None, Some(3.0), None).moduli(), (0.0, 3.0, 0.0));
+    }
+
+    #[test]
+    fn pbeam_tail_lines_without_stations() {
+        // PID MID A I1 I2 I12 J NSM, then the K1.. and M1.. lines (no C/D/E/F line, no station).
+        let v: Vec<Value> = [
+            "1", "2", "1.", "2.", "3.", "", "4.", "", // line 1
+            ".5", ".6", "", "", "", "", "", "", // K1 K2
+            "", "", "", "", "", ".003", "", "", // N2(A)
+        ]
+        .iter()
+        .map(|t| Value::parse(t).unwrap())
+        .collect();
+        let p = Pbeam::from_raw(&RawCard::from_values("PBEAM", &v), &mut Vec::new()).unwrap();
+        assert_eq!((p.k1, p.k2, p.n2a, p.n2b), (0.5, 0.6, 0.003, 0.003));
+        assert_eq!(p.stations.len(), 2);
+        assert_eq!((p.stations[1].x_xb, p.stations[1].a), (1.0, 1.0));
     }
 }
