@@ -149,7 +149,7 @@ impl RawCard {
     /// The card name and its ID field as printed in messages, e.g. `CBAR 101`.
     pub fn label(&self) -> String {
         let id = self.text(1);
-        if id.is_empty() || self.name == "PARAM" && id.is_empty() {
+        if id.is_empty() {
             self.name.clone()
         } else {
             format!("{} {}", self.name, id)

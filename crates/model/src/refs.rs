@@ -182,6 +182,15 @@ impl<'a> Checker<'a> {
         false
     }
 
+    /// References that may be left out (blank, or 0 where 0 means none): each one given must exist.
+    fn need_given(&mut self, ns: Ns, refs: &[(Option<i32>, usize, &str)], loc: Loc, card: &str) {
+        for &(id, slot, field) in refs {
+            if let Some(id) = id.filter(|&i| i > 0) {
+                self.need(ns, id, loc, card, slot, field);
+            }
+        }
+    }
+
     /// A reference to a property that must be one of `kinds`.
     fn need_prop(&mut self, id: i32, loc: Loc, card: &str, slot: usize, kinds: &[&str]) {
         match self.get(Ns::Prop, id).copied() {
@@ -410,11 +419,12 @@ impl<'a> Checker<'a> {
             }
         }
         for e in &b.grdsets {
-            for (c, slot, n) in [(e.cp, 2, "CP"), (e.cd, 6, "CD")] {
-                if let Some(c) = c.filter(|&c| c > 0) {
-                    self.need(Ns::Coord, c, e.loc, "GRDSET", slot, n);
-                }
-            }
+            self.need_given(
+                Ns::Coord,
+                &[(e.cp, 2, "CP"), (e.cd, 6, "CD")],
+                e.loc,
+                "GRDSET",
+            );
         }
         if b.grdsets.len() > 1 {
             self.error(b.grdsets[1].loc, "GRDSET", "only one GRDSET is allowed");
@@ -540,16 +550,13 @@ impl<'a> Checker<'a> {
         }
         for e in &b.pshells {
             let l = label("PSHELL", e.pid);
-            for (m, slot, n) in [
+            let mids = [
                 (e.mid1, 2, "MID1"),
                 (e.mid2, 4, "MID2"),
                 (e.mid3, 6, "MID3"),
                 (e.mid4, 11, "MID4"),
-            ] {
-                if let Some(m) = m.filter(|&m| m > 0) {
-                    self.need(Ns::Mat, m, e.loc, &l, slot, n);
-                }
-            }
+            ];
+            self.need_given(Ns::Mat, &mids, e.loc, &l);
         }
         for e in &b.pcomps {
             let l = label("PCOMP", e.pid);
@@ -724,28 +731,22 @@ impl<'a> Checker<'a> {
         }
         for e in &b.paero2s {
             let l = label("PAERO2", e.pid);
-            for (a, slot, n) in [
+            let lists = [
                 (e.lrsb, 5, "LRSB"),
                 (e.lrib, 6, "LRIB"),
                 (e.lth1, 7, "LTH1"),
                 (e.lth2, 8, "LTH2"),
-            ] {
-                if let Some(a) = a.filter(|&a| a > 0) {
-                    self.need(Ns::Aefact, a, e.loc, &l, slot, n);
-                }
-            }
+            ];
+            self.need_given(Ns::Aefact, &lists, e.loc, &l);
         }
         for e in &b.paero5s {
             let l = label("PAERO5", e.pid);
-            for (a, slot, n) in [
+            let lists = [
                 (e.lalpha, 3, "LALPHA"),
                 (e.lxis, 5, "LXIS"),
                 (e.ltaus, 7, "LTAUS"),
-            ] {
-                if let Some(a) = a {
-                    self.need(Ns::Aefact, a, e.loc, &l, slot, n);
-                }
-            }
+            ];
+            self.need_given(Ns::Aefact, &lists, e.loc, &l);
         }
         for e in &b.spline1s {
             let l = label("SPLINE1", e.eid);

@@ -365,7 +365,7 @@ card! {
     }
 }
 
-/// SET1: a list of grids (or other IDs), `THRU` ranges expanded; SKIN as the first entry is kept as a flag.
+/// SET1: a list of grids (or other IDs), `THRU` ranges kept as runs; SKIN as the first entry is kept as a flag.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Set1 {
     pub sid: i32,
@@ -408,7 +408,7 @@ card! {
     }
 }
 
-/// AELIST: a list of aerodynamic box IDs, `THRU` expanded.
+/// AELIST: a list of aerodynamic box IDs (`THRU` ranges kept as runs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aelist {
     pub sid: i32,

@@ -22,7 +22,7 @@ card! {
     }
 }
 
-/// SPC1: components C of a list of grids constrained to zero (`THRU` expanded).
+/// SPC1: components C of a list of grids constrained to zero (`THRU` ranges kept as runs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Spc1 {
     pub sid: i32,
@@ -89,7 +89,7 @@ id_list_card!(
     Spcadd = "SPCADD", sets, "S"
 );
 
-/// ASET1: analysis-set components of a list of grids (`THRU` expanded).
+/// ASET1: analysis-set components of a list of grids (`THRU` ranges kept as runs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aset1 {
     pub c: Dofs,
