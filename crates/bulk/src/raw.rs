@@ -210,7 +210,12 @@ impl RawCard {
         if let Some(i) = parse_int(t) {
             return Ok(Some(i as f64));
         }
-        Err(self.field_error(slot, name, format!("expected a real number, found '{t}'")))
+        let why = if crate::value::real_overflows(t) {
+            "a real number within the range of double precision"
+        } else {
+            "a real number"
+        };
+        Err(self.field_error(slot, name, format!("expected {why}, found '{t}'")))
     }
 
     /// The field as a character value; blank gives `None`.

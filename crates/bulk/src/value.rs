@@ -113,6 +113,16 @@ fn fast_real(neg: bool, mantissa: &[u8], exp: i32) -> Option<f64> {
 /// exponent is present, and the exponent is `E`/`D` with an optional sign, or a bare sign (`7.175-2`).
 /// Integers are not reals here; callers that accept both try [`parse_int`] first.
 pub fn parse_real(text: &str) -> Option<f64> {
+    // A value beyond the f64 range is no number a deck can mean.
+    parse_real_any(text).filter(|x| x.is_finite())
+}
+
+/// Whether the text is a real in Nastran's syntax whose value lies beyond the f64 range.
+pub fn real_overflows(text: &str) -> bool {
+    parse_real_any(text).is_some_and(|x| !x.is_finite())
+}
+
+fn parse_real_any(text: &str) -> Option<f64> {
     let b = text.as_bytes();
     let mut i = 0;
     if i < b.len() && (b[i] == b'+' || b[i] == b'-') {
@@ -208,8 +218,9 @@ pub fn format_real_exact(x: f64, width: usize) -> Option<String> {
 /// The shortest text that reads back as exactly `x` (any width), always with a decimal point or an exponent.
 pub fn format_real_shortest(x: f64) -> String {
     let s = format!("{x:?}");
-    // Debug gives e.g. "1.5", "1e-300", "-2.5e16", "100000.0"; all of them parse_real accepts.
-    debug_assert_eq!(parse_real(&s), Some(x), "{s}");
+    // Debug gives e.g. "1.5", "1e-300", "-2.5e16", "100000.0"; parse_real reads all of them back
+    // (not "inf" or "NaN", which no deck can hold).
+    debug_assert!(!x.is_finite() || parse_real(&s) == Some(x), "{s}");
     s
 }
 

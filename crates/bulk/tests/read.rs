@@ -137,6 +137,10 @@ fn includes_and_odd_input_from_memory_do_not_panic() {
         .any(|e| e.message.contains("INCLUDE is not available")));
     let d = read_str("m.bdf", "INCLUDE 'never closed\n", None);
     assert!(d.has_errors());
+    // A real beyond double precision is an error, not infinity (found by fuzzing).
+    let d = read_str("m.bdf", "GRID,1,,9.+999,0.,0.\n", None);
+    let e: Vec<String> = d.errors().map(ToString::to_string).collect();
+    assert_eq!(e, ["m.bdf:1: GRID 1, field 4 (X1): expected a real number within the range of double precision, found '9.+999'"]);
     for text in [
         "",
         "\n\n",
