@@ -268,6 +268,7 @@ impl<'a> Checker<'a> {
             pbars.pid,
             pbarls.pid,
             pbeams.pid,
+            pbeamls.pid,
             prods.pid,
             pshells.pid,
             pcomps.pid
@@ -381,7 +382,16 @@ impl<'a> Checker<'a> {
         }
     }
 
-    fn check_orientation(&mut self, loc: Loc, card: &str, o: &Orientation, ga: i32, gb: i32) {
+    #[allow(clippy::too_many_arguments)]
+    fn check_orientation(
+        &mut self,
+        loc: Loc,
+        card: &str,
+        o: &Orientation,
+        ga: i32,
+        gb: i32,
+        defaults: &str,
+    ) {
         match o {
             Orientation::Grid(g0) => {
                 if self.need(Ns::Grid, *g0, loc, card, 5, "G0") && (*g0 == ga || *g0 == gb) {
@@ -401,7 +411,7 @@ impl<'a> Checker<'a> {
                 self.error(
                     loc,
                     card,
-                    "no orientation vector or G0 (BAROR/BEAMOR are not supported)",
+                    format!("no orientation vector or G0, and no {defaults} to take it from"),
                 );
             }
         }
@@ -426,20 +436,44 @@ impl<'a> Checker<'a> {
                 "GRDSET",
             );
         }
+        if b.barors.len() > 1 {
+            self.error(b.barors[1].loc, "BAROR", "only one BAROR is allowed");
+        }
+        if b.beamors.len() > 1 {
+            self.error(b.beamors[1].loc, "BEAMOR", "only one BEAMOR is allowed");
+        }
+        for (list, name, kinds) in [
+            (
+                b.barors.first().and_then(|o| o.pid.map(|p| (p, o.loc))),
+                "BAROR",
+                &["PBAR", "PBARL"][..],
+            ),
+            (
+                b.beamors.first().and_then(|o| o.pid.map(|p| (p, o.loc))),
+                "BEAMOR",
+                &["PBEAM", "PBEAML"][..],
+            ),
+        ] {
+            if let Some((pid, loc)) = list {
+                self.need_prop(pid, loc, name, 2, kinds);
+            }
+        }
         if b.grdsets.len() > 1 {
             self.error(b.grdsets[1].loc, "GRDSET", "only one GRDSET is allowed");
         }
         for e in &b.cbars {
             let l = label("CBAR", e.eid);
-            self.need_prop(e.pid, e.loc, &l, 2, &["PBAR", "PBARL"]);
+            let d = e.with_defaults(b.barors.first().map(|o| &o.card));
+            self.need_prop(d.pid, e.loc, &l, 2, &["PBAR", "PBARL"]);
             self.check_grid_refs(e.loc, &l, &[(e.ga, 3, "GA"), (e.gb, 4, "GB")]);
-            self.check_orientation(e.loc, &l, &e.orientation, e.ga, e.gb);
+            self.check_orientation(e.loc, &l, &d.orientation, e.ga, e.gb, "BAROR");
         }
         for e in &b.cbeams {
             let l = label("CBEAM", e.eid);
-            self.need_prop(e.pid, e.loc, &l, 2, &["PBEAM"]);
+            let d = e.with_defaults(b.beamors.first().map(|o| &o.card));
+            self.need_prop(d.pid, e.loc, &l, 2, &["PBEAM", "PBEAML"]);
             self.check_grid_refs(e.loc, &l, &[(e.ga, 3, "GA"), (e.gb, 4, "GB")]);
-            self.check_orientation(e.loc, &l, &e.orientation, e.ga, e.gb);
+            self.check_orientation(e.loc, &l, &d.orientation, e.ga, e.gb, "BEAMOR");
         }
         for e in &b.crods {
             let l = label("CROD", e.eid);
@@ -541,6 +575,9 @@ impl<'a> Checker<'a> {
         }
         for e in &b.pbarls {
             self.need(Ns::Mat, e.mid, e.loc, &label("PBARL", e.pid), 2, "MID");
+        }
+        for e in &b.pbeamls {
+            self.need(Ns::Mat, e.mid, e.loc, &label("PBEAML", e.pid), 2, "MID");
         }
         for e in &b.pbeams {
             self.need(Ns::Mat, e.mid, e.loc, &label("PBEAM", e.pid), 2, "MID");

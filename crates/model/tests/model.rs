@@ -106,3 +106,35 @@ fn spline_box_ranges_follow_the_panel() {
         "{all}"
     );
 }
+
+#[test]
+fn baror_and_beamor_fill_blank_bar_and_beam_fields() {
+    let deck =
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,2.,0.,0.\nBAROR,,5,,,0.,0.,1.\nCBAR,10,,1,2\n\
+                CBAR,11,6,2,3,0.,1.,0.\nPBAR,5,1,1.\nPBAR,6,1,1.\nMAT1,1,7.+10,,.3\nCBEAM,20,,1,3\n\
+                PBEAML,30,1,,TUBE,,,,,\n,.05,.04,1.,YES,.5,.06,.05,,\n,YES,1.,.07\n";
+    let (_, errors) = build(deck);
+    assert_eq!(errors.len(), 2, "{errors:#?}");
+    assert!(
+        errors[0].contains("CBEAM 20, field 3 (PID): property 20 (PBEAM or PBEAML) is not defined"),
+        "{errors:#?}"
+    );
+    assert!(
+        errors[1].contains("CBEAM 20: no orientation vector or G0, and no BEAMOR to take it from")
+    );
+    let (_, errors) = build(&format!("{deck}BEAMOR,,30,,,0.,1.,0.\n"));
+    assert!(errors.is_empty(), "{errors:#?}");
+    let d = read_str("t.bdf", deck, None);
+    let p = &d.bulk.pbeamls[0];
+    assert_eq!(p.stations.len(), 3);
+    assert_eq!(
+        (p.stations[1].x_xb, p.stations[1].dims.clone()),
+        (0.5, vec![0.06, 0.05])
+    );
+    assert_eq!(
+        (p.stations[2].x_xb, p.stations[2].dims.clone()),
+        (1.0, vec![0.07, 0.04])
+    );
+    let bar = d.bulk.cbars[0].with_defaults(d.bulk.barors.first().map(|b| &b.card));
+    assert_eq!((bar.pid, bar.offt.as_str()), (5, "GGG"));
+}

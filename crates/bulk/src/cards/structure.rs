@@ -87,22 +87,28 @@ cord2!(/// CORD2C: cylindrical coordinate system (r, θ in degrees, z) defined b
 cord2!(/// CORD2S: spherical coordinate system (r, θ, φ in degrees) defined by three points.
     Cord2s = "CORD2S");
 
-/// OFFT of CBAR: the offset/orientation flag, three letters G/B/O (default GGG).
+/// OFFT of CBAR/BAROR: the offset/orientation flag, three letters G/B/O; blank is `None`
+/// (the BAROR's OFFT, else GGG).
 pub struct Offt;
 impl FieldSpec for Offt {
-    type Out = String;
-    fn read(c: &RawCard, slot: usize, name: &str, _: Option<String>) -> Result<String, Diagnostic> {
+    type Out = Option<String>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<String>>,
+    ) -> Result<Option<String>, Diagnostic> {
         let t = c.text(slot);
         if t.is_empty() || t == "1" || t == "2" {
-            // Blank is the default; 1 and 2 are COSMIC NASTRAN's orientation flag in this field,
-            // whose meaning (vector or grid) is already carried by the X1/G0 field (warned in check).
-            return Ok("GGG".into());
+            // 1 and 2 are COSMIC NASTRAN's orientation flag in this field, whose meaning (vector or
+            // grid) the X1/G0 field already carries (warned in the card's check).
+            return Ok(None);
         }
         let ok = t.len() == 3
             && t.bytes().all(|b| matches!(b, b'G' | b'B' | b'O'))
             && t.as_bytes()[1] != b'O';
         if ok {
-            Ok(t.to_string())
+            Ok(Some(t.to_string()))
         } else {
             Err(c.field_error(
                 slot,
@@ -111,8 +117,8 @@ impl FieldSpec for Offt {
             ))
         }
     }
-    fn write(v: &String, out: &mut Vec<Value>, slot: usize) {
-        if v != "GGG" {
+    fn write(v: &Option<String>, out: &mut Vec<Value>, slot: usize) {
+        if let Some(v) = v {
             put(out, slot, Value::Char(v.clone()));
         }
     }
@@ -122,19 +128,17 @@ fn cosmic_flag_warning(raw: &RawCard, warn: &mut Vec<Diagnostic>) {
     let t = raw.text(8);
     if t == "1" || t == "2" {
         warn.push(
-            raw.card_warning(format!(
-                "field 9 holds '{t}', COSMIC NASTRAN's orientation-vector flag; read as OFFT = GGG"
-            ))
-            .with_field(9, "OFFT"),
+            raw.card_warning(format!("field 9 holds '{t}', COSMIC NASTRAN's orientation-vector flag; read as a blank OFFT"))
+                .with_field(9, "OFFT"),
         );
     }
 }
 
 card! {
-    /// CBAR: simple beam element.
+    /// CBAR: simple beam element. Blank PID, orientation and OFFT come from the BAROR (see [`Cbar::with_defaults`]).
     Cbar = "CBAR" {
         1 eid: Id,
-        2 pid: Id = eid.unwrap_or(1),
+        2 pid: OptId,
         3 ga: Id,
         4 gb: Id,
         5 orientation: Orient,
@@ -153,6 +157,42 @@ card! {
     }
 }
 
+card! {
+    /// BAROR: defaults for blank PID, orientation and OFFT fields of CBAR cards.
+    Baror = "BAROR" {
+        1 unused: Blank,
+        2 pid: OptId,
+        5 orientation: Orient,
+        8 offt: Offt,
+    }
+}
+
+/// The PID, orientation and OFFT of a bar after Nastran's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarDefaults {
+    pub pid: i32,
+    pub orientation: Orientation,
+    pub offt: String,
+}
+
+impl Cbar {
+    /// Blank fields take the BAROR's values; a blank PID without BAROR is the EID; OFFT defaults to GGG.
+    pub fn with_defaults(&self, baror: Option<&Baror>) -> BarDefaults {
+        BarDefaults {
+            pid: self.pid.or(baror.and_then(|b| b.pid)).unwrap_or(self.eid),
+            orientation: match (&self.orientation, baror) {
+                (Orientation::Default, Some(b)) => b.orientation.clone(),
+                (o, _) => o.clone(),
+            },
+            offt: self
+                .offt
+                .clone()
+                .or_else(|| baror.and_then(|b| b.offt.clone()))
+                .unwrap_or_else(|| "GGG".into()),
+        }
+    }
+}
+
 /// Field 9 of CBEAM: OFFT (character) or BIT (real, the built-in twist).
 #[derive(Debug, Clone, PartialEq)]
 pub enum BeamFlag {
@@ -160,34 +200,36 @@ pub enum BeamFlag {
     Bit(f64),
 }
 
+/// OFFT or BIT; blank is `None` (the BEAMOR's, else OFFT = GGG).
 pub struct OfftBit;
 impl FieldSpec for OfftBit {
-    type Out = BeamFlag;
+    type Out = Option<BeamFlag>;
     fn read(
         c: &RawCard,
         slot: usize,
         name: &str,
-        _: Option<BeamFlag>,
-    ) -> Result<BeamFlag, Diagnostic> {
-        let t = c.text(slot);
-        if let Some(x) = crate::value::parse_real(t) {
-            return Ok(BeamFlag::Bit(x));
+        _: Option<Option<BeamFlag>>,
+    ) -> Result<Option<BeamFlag>, Diagnostic> {
+        if let Some(x) = crate::value::parse_real(c.text(slot)) {
+            return Ok(Some(BeamFlag::Bit(x)));
         }
-        Offt::read(c, slot, name, None).map(BeamFlag::Offt)
+        Ok(Offt::read(c, slot, name, None)?.map(BeamFlag::Offt))
     }
-    fn write(v: &BeamFlag, out: &mut Vec<Value>, slot: usize) {
+    fn write(v: &Option<BeamFlag>, out: &mut Vec<Value>, slot: usize) {
         match v {
-            BeamFlag::Offt(s) => Offt::write(s, out, slot),
-            BeamFlag::Bit(x) => put(out, slot, Value::Real(*x)),
+            Some(BeamFlag::Offt(s)) => put(out, slot, Value::Char(s.clone())),
+            Some(BeamFlag::Bit(x)) => put(out, slot, Value::Real(*x)),
+            None => {}
         }
     }
 }
 
 card! {
-    /// CBEAM: beam element with warping and tapered properties.
+    /// CBEAM: beam element with warping and tapered properties. Blank PID, orientation and OFFT/BIT
+    /// come from the BEAMOR (see [`Cbeam::with_defaults`]).
     Cbeam = "CBEAM" {
         1 eid: Id,
-        2 pid: Id = eid.unwrap_or(1),
+        2 pid: OptId,
         3 ga: Id,
         4 gb: Id,
         5 orientation: Orient,
@@ -205,6 +247,42 @@ card! {
         }
         cosmic_flag_warning(raw, warn);
         Ok(())
+    }
+}
+
+card! {
+    /// BEAMOR: defaults for blank PID, orientation and OFFT/BIT fields of CBEAM cards.
+    Beamor = "BEAMOR" {
+        1 unused: Blank,
+        2 pid: OptId,
+        5 orientation: Orient,
+        8 offt_bit: OfftBit,
+    }
+}
+
+/// The PID, orientation and OFFT/BIT of a beam after Nastran's defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamDefaults {
+    pub pid: i32,
+    pub orientation: Orientation,
+    pub flag: BeamFlag,
+}
+
+impl Cbeam {
+    /// Blank fields take the BEAMOR's values; a blank PID without BEAMOR is the EID; OFFT defaults to GGG.
+    pub fn with_defaults(&self, beamor: Option<&Beamor>) -> BeamDefaults {
+        BeamDefaults {
+            pid: self.pid.or(beamor.and_then(|b| b.pid)).unwrap_or(self.eid),
+            orientation: match (&self.orientation, beamor) {
+                (Orientation::Default, Some(b)) => b.orientation.clone(),
+                (o, _) => o.clone(),
+            },
+            flag: self
+                .offt_bit
+                .clone()
+                .or_else(|| beamor.and_then(|b| b.offt_bit.clone()))
+                .unwrap_or_else(|| BeamFlag::Offt("GGG".into())),
+        }
     }
 }
 
@@ -299,6 +377,145 @@ impl Card for Pbarl {
         put(&mut out, 8, Value::Blank);
         out.extend(self.dims.iter().map(|&d| Value::Real(d)));
         out.push(Value::Real(self.nsm));
+        out
+    }
+}
+
+/// One station of a PBEAML: end A (x/xb = 0), an intermediate station, or end B (x/xb = 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamlStation {
+    /// Stress output request YES or NO (end A: None).
+    pub so: Option<String>,
+    pub x_xb: f64,
+    pub dims: Vec<f64>,
+    pub nsm: f64,
+}
+
+/// PBEAML: beam property from cross-section dimensions, possibly tapered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pbeaml {
+    pub pid: i32,
+    pub mid: i32,
+    pub group: String,
+    pub kind: String,
+    /// Station 0 is end A; the last is end B (a copy of end A when none was given).
+    pub stations: Vec<BeamlStation>,
+}
+
+impl Card for Pbeaml {
+    const NAME: &'static str = "PBEAML";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let pid = Id::read(c, 1, "PID", None)?;
+            let mid = Id::read(c, 2, "MID", None)?;
+            let group = Char::read(c, 3, "GROUP", Some("MSCBML0".into()))?;
+            let kind = Char::read(c, 4, "TYPE", None)?;
+            let n = section_dims(&kind).ok_or_else(|| {
+                c.field_error(4, "TYPE", format!("unknown cross-section type '{kind}'"))
+            })?;
+            // After field 9 the values run on without regard to lines: DIMs(A), NSM(A), then
+            // (SO, X/XB, DIMs, NSM) for each further station.
+            let mut s = 9;
+            let mut dims_a = Vec::with_capacity(n);
+            for i in 0..n {
+                let d = c.required(
+                    s + i,
+                    &format!("DIM{}(A)", i + 1),
+                    c.opt_real(s + i, "DIM(A)")?,
+                    "the dimension",
+                )?;
+                if d < 0.0 {
+                    return Err(c.field_error(
+                        s + i,
+                        &format!("DIM{}(A)", i + 1),
+                        "dimensions must be >= 0",
+                    ));
+                }
+                dims_a.push(d);
+            }
+            s += n;
+            let nsm_a = c.opt_real(s, "NSM(A)")?.unwrap_or(0.0);
+            s += 1;
+            let mut stations = vec![BeamlStation {
+                so: None,
+                x_xb: 0.0,
+                dims: dims_a,
+                nsm: nsm_a,
+            }];
+            let last = c.last_nonblank();
+            while s <= last {
+                let so = c.opt_char(s, "SO")?.unwrap_or_else(|| "YES".into());
+                if so != "YES" && so != "NO" {
+                    return Err(c.field_error(
+                        s,
+                        "SO",
+                        format!("expected YES or NO, found '{so}'"),
+                    ));
+                }
+                let prev = stations.last().expect("end A").x_xb;
+                let x = c.opt_real(s + 1, "X/XB")?.unwrap_or(1.0);
+                if x <= prev || x > 1.0 {
+                    return Err(c.field_error(
+                        s + 1,
+                        "X/XB",
+                        format!("stations must increase up to 1.0, found {x}"),
+                    ));
+                }
+                let mut dims = Vec::with_capacity(n);
+                for i in 0..n {
+                    let d = c.opt_real(s + 2 + i, "DIM")?.unwrap_or(stations[0].dims[i]);
+                    dims.push(d);
+                }
+                let nsm = c.opt_real(s + 2 + n, "NSM")?.unwrap_or(0.0);
+                stations.push(BeamlStation {
+                    so: Some(so),
+                    x_xb: x,
+                    dims,
+                    nsm,
+                });
+                s += n + 3;
+                if stations.len() > 11 {
+                    return Err(c.card_error("at most 9 intermediate stations are allowed"));
+                }
+            }
+            if stations.last().is_none_or(|st| st.x_xb != 1.0) {
+                if stations.len() > 1 {
+                    return Err(c.card_error("the last station must be end B (X/XB = 1.0)"));
+                }
+                let mut b = stations[0].clone();
+                b.x_xb = 1.0;
+                b.so = Some("YES".into());
+                stations.push(b);
+            }
+            Ok(Pbeaml {
+                pid,
+                mid,
+                group,
+                kind,
+                stations,
+            })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![
+            Value::Int(self.pid.into()),
+            Value::Int(self.mid.into()),
+            Value::Char(self.group.clone()),
+            Value::Char(self.kind.clone()),
+            Value::Blank,
+            Value::Blank,
+            Value::Blank,
+            Value::Blank,
+        ];
+        for (k, st) in self.stations.iter().enumerate() {
+            if k > 0 {
+                out.push(Value::Char(st.so.clone().unwrap_or_else(|| "YES".into())));
+                out.push(Value::Real(st.x_xb));
+            }
+            out.extend(st.dims.iter().map(|&d| Value::Real(d)));
+            out.push(Value::Real(st.nsm));
+        }
         out
     }
 }
