@@ -296,6 +296,41 @@ pub(crate) fn read_dofs(c: &RawCard, slot: usize, name: &str) -> Result<Option<D
     })
 }
 
+/// A field that holds an integer or a real, depending on another field (e.g. FLUTTER NVALUE/OMAX).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Number {
+    Int(i32),
+    Real(f64),
+}
+
+/// An optional integer or real.
+pub struct OptNumber;
+impl FieldSpec for OptNumber {
+    type Out = Option<Number>;
+    fn read(
+        c: &RawCard,
+        slot: usize,
+        name: &str,
+        _: Option<Option<Number>>,
+    ) -> Result<Option<Number>, Diagnostic> {
+        let t = c.text(slot);
+        if t.is_empty() {
+            return Ok(None);
+        }
+        if crate::value::parse_int(t).is_some() {
+            return Ok(c.opt_int(slot, name)?.map(Number::Int));
+        }
+        Ok(c.opt_real(slot, name)?.map(Number::Real))
+    }
+    fn write(v: &Option<Number>, out: &mut Vec<Value>, slot: usize) {
+        match v {
+            Some(Number::Int(i)) => put(out, slot, Value::Int(i64::from(*i))),
+            Some(Number::Real(x)) => put(out, slot, Value::Real(*x)),
+            None => {}
+        }
+    }
+}
+
 /// Component numbers (required unless defaulted).
 pub struct Dof;
 impl FieldSpec for Dof {

@@ -658,9 +658,10 @@ impl Card for Flfact {
 
 card! {
     /// FLUTTER: a flutter solution: method, the FLFACT sets of density ratio, Mach and k or velocity.
+    /// Field 8 is NVALUE (the number of eigenvalues printed) or, for PKS and PKNLS, OMAX (a real).
     Flutter = "FLUTTER" {
         1 sid: Id, 2 method: Char, 3 dens: Id, 4 mach: Id, 5 rfreq: Id,
-        6 imeth: Char = "L", 7 nvalue: OptInt, 8 eps: Real = 1.0e-3,
+        6 imeth: Char = "L", 7 nvalue_omax: OptNumber, 8 eps: Real = 1.0e-3,
     }
     check(card, raw, warn) {
         if !matches!(card.method.as_str(), "K" | "KE" | "PK" | "PKNL" | "PKS" | "PKNLS") {
@@ -669,12 +670,41 @@ card! {
         if !matches!(card.imeth.as_str(), "L" | "S" | "TCUB") {
             return Err(raw.field_error(6, "IMETH", format!("expected L, S or TCUB, found '{}'", card.imeth)));
         }
-        if card.nvalue.is_some_and(|n| n < 0) {
-            return Err(raw.field_error(7, "NVALUE", "expected an integer >= 0"));
+        let sweep = card.method.ends_with('S') && card.method != "KE";
+        match card.nvalue_omax {
+            Some(Number::Int(n)) if !sweep && n < 0 => {
+                return Err(raw.field_error(7, "NVALUE", "expected an integer >= 0"));
+            }
+            Some(Number::Real(_)) if !sweep => {
+                return Err(raw.field_error(7, "NVALUE", format!("expected an integer, found '{}'", raw.text(7))));
+            }
+            Some(Number::Real(x)) if x <= 0.0 => {
+                return Err(raw.field_error(7, "OMAX", "the highest frequency must be > 0"));
+            }
+            _ => {}
         }
         if card.eps <= 0.0 {
             return Err(raw.field_error(8, "EPS", "the convergence tolerance must be > 0"));
         }
         Ok(())
+    }
+}
+
+impl Flutter {
+    /// NVALUE: the number of eigenvalues to print (blank: all; not used by PKS/PKNLS).
+    pub fn nvalue(&self) -> Option<i32> {
+        match self.nvalue_omax {
+            Some(Number::Int(n)) if !self.method.ends_with('S') => Some(n),
+            _ => None,
+        }
+    }
+
+    /// OMAX of the PKS and PKNLS sweeps, in cycles per unit time.
+    pub fn omax(&self) -> Option<f64> {
+        match self.nvalue_omax {
+            Some(Number::Real(x)) => Some(x),
+            Some(Number::Int(i)) if self.method.ends_with('S') => Some(f64::from(i)),
+            _ => None,
+        }
     }
 }
