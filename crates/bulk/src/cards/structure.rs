@@ -104,9 +104,13 @@ impl FieldSpec for Offt {
             // grid) the X1/G0 field already carries (warned in the card's check).
             return Ok(None);
         }
-        let ok = t.len() == 3
-            && t.bytes().all(|b| matches!(b, b'G' | b'B' | b'O'))
-            && t.as_bytes()[1] != b'O';
+        // First letter: the orientation vector in the Global (displacement) or Basic system; second and
+        // third: the offsets at ends A and B in the Global or the Orientation (element) system.
+        let b = t.as_bytes();
+        let ok = b.len() == 3
+            && matches!(b[0], b'G' | b'B')
+            && matches!(b[1], b'G' | b'O')
+            && matches!(b[2], b'G' | b'O');
         if ok {
             Ok(Some(t.to_string()))
         } else {
