@@ -46,6 +46,11 @@ impl Model {
     pub fn grid(&self, id: i32) -> Option<&GridPoint> {
         self.grid_index.get(&id).map(|&i| &self.grids[i])
     }
+
+    /// The position of a grid in [`Model::grids`].
+    pub fn grid_index(&self, id: i32) -> Option<usize> {
+        self.grid_index.get(&id).copied()
+    }
 }
 
 /// Builds the model of a deck. Returns the model (None when an error prevents it) and every

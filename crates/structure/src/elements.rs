@@ -1,0 +1,377 @@
+//! Element stiffness and mass matrices, in the displacement coordinate systems (CD) of their grids.
+
+use aeroflutter_model::coord::{cross, norm, sub, Vec3};
+
+/// A dense square matrix stored by rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dense {
+    pub n: usize,
+    pub a: Vec<f64>,
+}
+
+impl Dense {
+    pub fn zeros(n: usize) -> Dense {
+        Dense {
+            n,
+            a: vec![0.0; n * n],
+        }
+    }
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.a[i * self.n + j]
+    }
+    pub fn add(&mut self, i: usize, j: usize, v: f64) {
+        self.a[i * self.n + j] += v;
+    }
+    /// Bᵀ A B for a square B of the same size.
+    pub fn congruence(&self, b: &Dense) -> Dense {
+        let n = self.n;
+        let mut ab = Dense::zeros(n);
+        for i in 0..n {
+            for k in 0..n {
+                let aik = self.get(i, k);
+                if aik != 0.0 {
+                    for j in 0..n {
+                        ab.a[i * n + j] += aik * b.get(k, j);
+                    }
+                }
+            }
+        }
+        let mut out = Dense::zeros(n);
+        for k in 0..n {
+            for i in 0..n {
+                let bki = b.get(k, i);
+                if bki != 0.0 {
+                    for j in 0..n {
+                        out.a[i * n + j] += bki * ab.get(k, j);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The skew matrix S(w) with S(w) θ = w × θ.
+fn skew(w: Vec3) -> [[f64; 3]; 3] {
+    [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]]
+}
+
+/// The 6×6 transformation from a grid's CD components (u, θ) to the basic components of a point
+/// rigidly attached at offset `w` (basic): u_p = u + θ × w = u − S(w) θ, θ_p = θ.
+pub fn grid_to_point(cd_axes: &[Vec3; 3], w: Vec3) -> [[f64; 6]; 6] {
+    // u_basic = Cᵀ u_cd, with the rows of C the CD axes in basic.
+    let mut ct = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            ct[i][j] = cd_axes[j][i];
+        }
+    }
+    let s = skew(w);
+    let mut t = [[0.0; 6]; 6];
+    for i in 0..3 {
+        for j in 0..3 {
+            t[i][j] = ct[i][j];
+            t[i + 3][j + 3] = ct[i][j];
+            // −S(w) Cᵀ θ_cd
+            let mut v = 0.0;
+            for k in 0..3 {
+                v -= s[i][k] * ct[k][j];
+            }
+            t[i][j + 3] = v;
+        }
+    }
+    t
+}
+
+/// Section and material data of a line element.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeamSection {
+    pub e: f64,
+    pub g: f64,
+    pub a: f64,
+    /// Bending in plane 1 (element x–y plane).
+    pub i1: f64,
+    /// Bending in plane 2 (element x–z plane).
+    pub i2: f64,
+    pub j: f64,
+    /// Shear area factors of planes 1 and 2; `None`: no transverse shear flexibility.
+    pub k1: Option<f64>,
+    pub k2: Option<f64>,
+    /// Mass per unit length: ρA + NSM (before WTMASS).
+    pub mass_per_length: f64,
+}
+
+/// The element frame of a line element from its end points and orientation vector (basic):
+/// x from A to B, y in the plane of x and v, z = x × y. None if degenerate.
+pub fn beam_frame(xa: Vec3, xb: Vec3, v: Vec3) -> Option<(f64, [Vec3; 3])> {
+    let d = sub(xb, xa);
+    let l = norm(d);
+    if l.is_nan() || l <= 0.0 {
+        return None;
+    }
+    let ex = [d[0] / l, d[1] / l, d[2] / l];
+    let z = cross(ex, v);
+    let nz = norm(z);
+    if nz.is_nan() || nz <= 1e-10 * norm(v) {
+        return None;
+    }
+    let ez = [z[0] / nz, z[1] / nz, z[2] / nz];
+    let ey = cross(ez, ex);
+    Some((l, [ex, ey, ez]))
+}
+
+/// Local 12×12 stiffness of a beam, DOFs (u, v, w, θx, θy, θz) at A then B: axial, torsion, and
+/// bending in both planes with transverse shear flexibility φ = 12EI/(kGAL²) (Przemieniecki, §5.6).
+pub fn beam_stiffness_local(s: &BeamSection, l: f64) -> Dense {
+    let mut k = Dense::zeros(12);
+    let mut put = |i: usize, j: usize, v: f64| {
+        k.add(i, j, v);
+        if i != j {
+            k.add(j, i, v);
+        }
+    };
+    let ea = s.e * s.a / l;
+    put(0, 0, ea);
+    put(6, 6, ea);
+    put(0, 6, -ea);
+    let gj = s.g * s.j / l;
+    put(3, 3, gj);
+    put(9, 9, gj);
+    put(3, 9, -gj);
+    let phi = |i: f64, kf: Option<f64>| match kf {
+        Some(kf) if kf > 0.0 && s.g > 0.0 && s.a > 0.0 => 12.0 * s.e * i / (kf * s.g * s.a * l * l),
+        _ => 0.0,
+    };
+    // Plane 1: v (1, 7) and θz (5, 11).
+    let (p, c) = (phi(s.i1, s.k1), s.e * s.i1 / (l * l * l));
+    let c = c / (1.0 + p);
+    put(1, 1, 12.0 * c);
+    put(7, 7, 12.0 * c);
+    put(1, 7, -12.0 * c);
+    put(1, 5, 6.0 * l * c);
+    put(1, 11, 6.0 * l * c);
+    put(7, 5, -6.0 * l * c);
+    put(7, 11, -6.0 * l * c);
+    put(5, 5, (4.0 + p) * l * l * c);
+    put(11, 11, (4.0 + p) * l * l * c);
+    put(5, 11, (2.0 - p) * l * l * c);
+    // Plane 2: w (2, 8) and θy (4, 10); a positive θy turns w negative.
+    let (p, c) = (phi(s.i2, s.k2), s.e * s.i2 / (l * l * l));
+    let c = c / (1.0 + p);
+    put(2, 2, 12.0 * c);
+    put(8, 8, 12.0 * c);
+    put(2, 8, -12.0 * c);
+    put(2, 4, -6.0 * l * c);
+    put(2, 10, -6.0 * l * c);
+    put(8, 4, 6.0 * l * c);
+    put(8, 10, 6.0 * l * c);
+    put(4, 4, (4.0 + p) * l * l * c);
+    put(10, 10, (4.0 + p) * l * l * c);
+    put(4, 10, (2.0 - p) * l * l * c);
+    k
+}
+
+/// Local 12×12 mass of a beam of mass `m` per length: lumped (half the mass at each end, in the
+/// three translations) or coupled (the consistent matrices of linear axial and cubic bending shape
+/// functions, Przemieniecki §11.3, without rotary inertia; torsional inertia `i_polar` per length).
+pub fn beam_mass_local(m: f64, i_polar: f64, l: f64, coupled: bool) -> Dense {
+    let mut ms = Dense::zeros(12);
+    if !coupled {
+        for i in [0, 1, 2, 6, 7, 8] {
+            ms.add(i, i, 0.5 * m * l);
+        }
+        return ms;
+    }
+    let mut put = |i: usize, j: usize, v: f64| {
+        ms.add(i, j, v);
+        if i != j {
+            ms.add(j, i, v);
+        }
+    };
+    let a = m * l / 6.0;
+    put(0, 0, 2.0 * a);
+    put(6, 6, 2.0 * a);
+    put(0, 6, a);
+    let t = i_polar * l / 6.0;
+    put(3, 3, 2.0 * t);
+    put(9, 9, 2.0 * t);
+    put(3, 9, t);
+    let c = m * l / 420.0;
+    // Plane 1: v (1, 7), θz (5, 11).
+    put(1, 1, 156.0 * c);
+    put(7, 7, 156.0 * c);
+    put(1, 7, 54.0 * c);
+    put(1, 5, 22.0 * l * c);
+    put(1, 11, -13.0 * l * c);
+    put(7, 5, 13.0 * l * c);
+    put(7, 11, -22.0 * l * c);
+    put(5, 5, 4.0 * l * l * c);
+    put(11, 11, 4.0 * l * l * c);
+    put(5, 11, -3.0 * l * l * c);
+    // Plane 2: w (2, 8), θy (4, 10), with the signs of θy = −dw/dx.
+    put(2, 2, 156.0 * c);
+    put(8, 8, 156.0 * c);
+    put(2, 8, 54.0 * c);
+    put(2, 4, -22.0 * l * c);
+    put(2, 10, 13.0 * l * c);
+    put(8, 4, -13.0 * l * c);
+    put(8, 10, 22.0 * l * c);
+    put(4, 4, 4.0 * l * l * c);
+    put(10, 10, 4.0 * l * l * c);
+    put(4, 10, -3.0 * l * l * c);
+    ms
+}
+
+/// The 12×12 transformation from the grids' CD components to the element's local DOFs:
+/// local = blockdiag(R, R) · (grid → offset point) for each end.
+pub fn beam_transform(frame: &[Vec3; 3], cd: [&[Vec3; 3]; 2], offsets: [Vec3; 2]) -> Dense {
+    let mut a = Dense::zeros(12);
+    for end in 0..2 {
+        let t = grid_to_point(cd[end], offsets[end]);
+        for blk in 0..2 {
+            for i in 0..3 {
+                for j in 0..6 {
+                    let mut v = 0.0;
+                    for k in 0..3 {
+                        v += frame[i][k] * t[blk * 3 + k][j];
+                    }
+                    a.a[(end * 6 + blk * 3 + i) * 12 + end * 6 + j] = v;
+                }
+            }
+        }
+    }
+    a
+}
+
+/// Mass of a concentrated mass with CG offset `r` (basic) and inertia `i_cg` about the CG (basic),
+/// as a 6×6 matrix in the grid's CD components: M = Tᵀ diag(m I, I_cg) T with T = grid → CG.
+pub fn point_mass(m: f64, i_cg: [[f64; 3]; 3], r: Vec3, cd: &[Vec3; 3]) -> [[f64; 6]; 6] {
+    let t = grid_to_point(cd, r);
+    let mut d = [[0.0; 6]; 6];
+    for i in 0..3 {
+        d[i][i] = m;
+        for j in 0..3 {
+            d[3 + i][3 + j] = i_cg[i][j];
+        }
+    }
+    let mut out = [[0.0; 6]; 6];
+    for i in 0..6 {
+        for j in 0..6 {
+            let mut v = 0.0;
+            for k in 0..6 {
+                for l in 0..6 {
+                    v += t[k][i] * d[k][l] * t[l][j];
+                }
+            }
+            out[i][j] = v;
+        }
+    }
+    out
+}
+
+/// Rotates a 3×3 tensor given in a frame with rows `axes` (in basic) to basic: Aᵀ I A.
+pub fn tensor_to_basic(i: [[f64; 3]; 3], axes: &[Vec3; 3]) -> [[f64; 3]; 3] {
+    let mut out = [[0.0; 3]; 3];
+    for p in 0..3 {
+        for q in 0..3 {
+            let mut v = 0.0;
+            for k in 0..3 {
+                for l in 0..3 {
+                    v += axes[k][p] * i[k][l] * axes[l][q];
+                }
+            }
+            out[p][q] = v;
+        }
+    }
+    out
+}
+
+/// A vector given in a frame with rows `axes` → basic.
+pub fn vector_to_basic(v: Vec3, axes: &[Vec3; 3]) -> Vec3 {
+    let mut out = [0.0; 3];
+    for (k, ax) in axes.iter().enumerate() {
+        for i in 0..3 {
+            out[i] += v[k] * ax[i];
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASIC: [Vec3; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+    fn sym(m: &Dense) -> bool {
+        (0..m.n).all(|i| {
+            (0..m.n).all(|j| (m.get(i, j) - m.get(j, i)).abs() <= 1e-12 * (1.0 + m.get(i, j).abs()))
+        })
+    }
+
+    #[test]
+    fn beam_matrices_are_symmetric_and_rigid_motions_cost_nothing() {
+        let s = BeamSection {
+            e: 7e10,
+            g: 2.7e10,
+            a: 1e-3,
+            i1: 2e-7,
+            i2: 3e-7,
+            j: 1e-7,
+            k1: Some(0.8),
+            k2: Some(0.9),
+            mass_per_length: 2.7,
+        };
+        // Offsets: the element runs between the offset points, not the grids.
+        let (wa, wb) = ([0.1, 0.0, 0.0], [0.0, -0.2, 0.05]);
+        let (l, frame) =
+            beam_frame(wa, [1.0 + wb[0], 2.0 + wb[1], 0.5 + wb[2]], [0.0, 0.0, 1.0]).unwrap();
+        let kl = beam_stiffness_local(&s, l);
+        let a = beam_transform(&frame, [&BASIC, &BASIC], [wa, wb]);
+        let k = kl.congruence(&a);
+        assert!(sym(&k));
+        // Six rigid-body motions of the two grids (translations and small rotations about the origin).
+        let xg = [[0.0, 0.0, 0.0], [1.0, 2.0, 0.5]];
+        for mode in 0..6 {
+            let mut u = [0.0; 12];
+            for (g, x) in xg.iter().enumerate() {
+                if mode < 3 {
+                    u[g * 6 + mode] = 1.0;
+                } else {
+                    let mut th = [0.0; 3];
+                    th[mode - 3] = 1.0;
+                    let t = cross(th, *x);
+                    for i in 0..3 {
+                        u[g * 6 + i] = t[i];
+                        u[g * 6 + 3 + i] = th[i];
+                    }
+                }
+            }
+            let f: f64 = (0..12)
+                .map(|i| (0..12).map(|j| k.get(i, j) * u[j]).sum::<f64>().abs())
+                .sum();
+            assert!(f < 1e-3 * s.e * s.a, "mode {mode}: residual force {f}");
+        }
+        let m = beam_mass_local(2.7, 0.0, l, true).congruence(&a);
+        assert!(sym(&m));
+        // The consistent mass carries the element's mass in each translation.
+        let total: f64 = (0..12)
+            .step_by(6)
+            .flat_map(|i| (0..12).step_by(6).map(move |j| (i, j)))
+            .map(|(i, j)| m.get(i, j))
+            .sum();
+        assert!((total - 2.7 * l).abs() < 1e-9, "{total}");
+    }
+
+    #[test]
+    fn point_mass_offset_gives_parallel_axis_inertia() {
+        let m = point_mass(2.0, [[0.0; 3]; 3], [0.0, 0.0, 3.0], &BASIC);
+        // Rotation about x: m r² = 18; coupling of y-translation and x-rotation: −m z = −6.
+        assert!(
+            (m[3][3] - 18.0).abs() < 1e-12
+                && (m[4][4] - 18.0).abs() < 1e-12
+                && m[5][5].abs() < 1e-12
+        );
+        assert!((m[1][3] + 6.0).abs() < 1e-12 && (m[0][4] - 6.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,203 @@
+//! Structural finite elements and the normal modes of a Nastran model (SOL 103).
+//!
+//! ```no_run
+//! let deck = aeroflutter_bulk::read_file("wing.bdf").unwrap();
+//! let (model, _) = aeroflutter_model::build(&deck);
+//! let sub = &deck.case.resolved_subcases()[0];
+//! let modes = aeroflutter_structure::normal_modes(&deck, &model.unwrap(), &sub.requests).unwrap();
+//! for m in &modes.modes {
+//!     println!("{} {:.4} Hz", m.number, m.frequency_hz);
+//! }
+//! ```
+//!
+//! Supported so far: CBAR/PBAR, CBEAM/PBEAM (uniform), CROD/CONROD/PROD, CELAS1/CELAS2/PELAS,
+//! CMASS1/CMASS2/PMASS, CONM1, CONM2, RBE2, RBAR, SPC/SPC1/SPCADD, GRID PS, AUTOSPC, lumped and
+//! coupled mass (PARAM COUPMASS), PARAM WTMASS, and a dense eigensolver. Decks with other
+//! structural cards (shells, RBE3, …) are refused with a message that names the card.
+
+// Matrix code reads best with the indices of the formulas it implements.
+#![allow(clippy::needless_range_loop)]
+
+pub mod eigen;
+pub mod elements;
+pub mod system;
+
+use aeroflutter_bulk::{CaseRequests, Deck, Diagnostic};
+use aeroflutter_model::Model;
+use serde::Serialize;
+pub use system::System;
+
+/// One normal mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct Mode {
+    /// 1-based, in ascending eigenvalue order.
+    pub number: usize,
+    /// λ = ω².
+    pub eigenvalue: f64,
+    /// ω in radians per unit time (0 for λ ≤ 0).
+    pub radians: f64,
+    pub frequency_hz: f64,
+    /// φᵀ M φ with the normalization of the eigenvalue card.
+    pub generalized_mass: f64,
+    /// λ · φᵀ M φ.
+    pub generalized_stiffness: f64,
+    /// The mode shape over the g-set: 6 components per grid, in the grids' CD systems.
+    #[serde(skip)]
+    pub shape: Vec<f64>,
+}
+
+/// The result of a normal-modes solution.
+#[derive(Debug, Clone)]
+pub struct NormalModes {
+    pub grid_ids: Vec<i32>,
+    pub modes: Vec<Mode>,
+    /// Number of free DOFs (a-set).
+    pub n_free: usize,
+    /// DOFs removed by AUTOSPC.
+    pub autospc: Vec<(i32, u8)>,
+    /// The eigenvalue card used, e.g. `EIGRL 10`.
+    pub method: String,
+    pub normalization: String,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// The real eigenvalue request of a subcase: range (cycles per unit time), count and normalization.
+struct Request {
+    label: String,
+    f_range: (Option<f64>, Option<f64>),
+    nd: Option<usize>,
+    norm: String,
+    point: Option<(i32, u8)>,
+}
+
+fn request(deck: &Deck, sid: i32) -> Option<Request> {
+    let b = &deck.bulk;
+    if let Some(e) = b.eigrls.iter().find(|e| e.sid == sid) {
+        return Some(Request {
+            label: format!("EIGRL {sid}"),
+            f_range: (e.v1, e.v2),
+            nd: e.nd.map(|n| n as usize),
+            norm: e.norm.clone(),
+            point: None,
+        });
+    }
+    let e = b.eigrs.iter().find(|e| e.sid == sid)?;
+    // Tridiagonal methods (GIV, HOU and their variants) find every root; with ND given they return the
+    // lowest ND and F1–F2 serve only when ND is blank. LAN and INV search F1–F2 for up to ND roots.
+    let tridiagonal = matches!(
+        e.method.as_str(),
+        "GIV" | "MGIV" | "HOU" | "MHOU" | "AHOU" | "AGIV"
+    );
+    let f_range = if tridiagonal && e.nd.is_some() {
+        (None, None)
+    } else {
+        (e.f1, e.f2)
+    };
+    Some(Request {
+        label: format!("EIGR {sid} ({})", e.method),
+        f_range,
+        nd: e.nd.map(|n| n as usize),
+        norm: e.norm.clone(),
+        point: e.g.zip(e.c.and_then(|c| c.components().next())),
+    })
+}
+
+/// xᵀ A x for a dense symmetric A.
+fn quadratic(a: &elements::Dense, x: &[f64]) -> f64 {
+    (0..a.n)
+        .map(|i| x[i] * (0..a.n).map(|j| a.get(i, j) * x[j]).sum::<f64>())
+        .sum()
+}
+
+/// Computes the normal modes of the structure with the constraints and METHOD of a subcase.
+pub fn normal_modes(
+    deck: &Deck,
+    model: &Model,
+    requests: &CaseRequests,
+) -> Result<NormalModes, Vec<Diagnostic>> {
+    let file = deck.files[0].clone();
+    let at = requests.given_at.get("METHOD").copied().unwrap_or_default();
+    let fail = |msg: String| vec![Diagnostic::error(&file, at.line, "METHOD", msg)];
+    let Some(sid) = requests.method else {
+        return Err(fail(
+            "the subcase has no METHOD: name an EIGRL or EIGR card".into(),
+        ));
+    };
+    let Some(req) = request(deck, sid as i32) else {
+        return Err(fail(format!("METHOD = {sid}: no EIGRL or EIGR {sid}")));
+    };
+    let system = System::build(deck, model, requests)?;
+    let (k, m) = system.reduced();
+    let (vals, vecs) =
+        eigen::solve_dense(&k, &m).map_err(|e| fail(format!("{}: {e}", req.label)))?;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let hz = |l: f64| l.max(0.0).sqrt() / two_pi;
+    let mut modes = Vec::new();
+    for (lambda, x) in vals.into_iter().zip(vecs) {
+        let f = hz(lambda);
+        // A rigid-body root may come out slightly negative: it is kept whatever the lower bound.
+        let rigid = lambda.abs() <= 1e-8 * k.a.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1.0);
+        if let Some(lo) = req.f_range.0 {
+            if f < lo && !(rigid && lo <= 0.0) {
+                continue;
+            }
+        }
+        if let Some(hi) = req.f_range.1 {
+            if f > hi {
+                continue;
+            }
+        }
+        if req.nd.is_some_and(|nd| modes.len() >= nd) {
+            break;
+        }
+        let mut shape = system.expand(&x);
+        let gm_raw = quadratic(&m, &x);
+        let scale = match req.norm.as_str() {
+            "MAX" => shape
+                .iter()
+                .fold(0.0f64, |a, v| if v.abs() > a.abs() { *v } else { a }),
+            "POINT" => req
+                .point
+                .and_then(|(g, c)| {
+                    let i = system.grid_ids.iter().position(|&id| id == g)?;
+                    Some(shape[i * 6 + usize::from(c) - 1])
+                })
+                .filter(|v| *v != 0.0)
+                .unwrap_or(1.0),
+            // MASS: φᵀ M φ = 1, with the largest component positive.
+            _ => {
+                let big = shape
+                    .iter()
+                    .fold(0.0f64, |a, v| if v.abs() > a.abs() { *v } else { a });
+                gm_raw.sqrt() * if big < 0.0 { -1.0 } else { 1.0 }
+            }
+        };
+        let scale = if scale == 0.0 || !scale.is_finite() {
+            1.0
+        } else {
+            scale
+        };
+        for v in &mut shape {
+            *v /= scale;
+        }
+        let gm = gm_raw / (scale * scale);
+        modes.push(Mode {
+            number: modes.len() + 1,
+            eigenvalue: lambda,
+            radians: lambda.max(0.0).sqrt(),
+            frequency_hz: f,
+            generalized_mass: gm,
+            generalized_stiffness: lambda * gm,
+            shape,
+        });
+    }
+    Ok(NormalModes {
+        grid_ids: system.grid_ids.clone(),
+        modes,
+        n_free: system.n_a,
+        autospc: system.autospc.clone(),
+        method: req.label,
+        normalization: req.norm,
+        warnings: system.warnings.clone(),
+    })
+}

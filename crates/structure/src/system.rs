@@ -1,0 +1,1073 @@
+//! The structural system: stiffness K and mass M over the grids' degrees of freedom (the g-set),
+//! rigid elements as multipoint constraints, single-point constraints, AUTOSPC, and the reduction
+//! to the free set (the a-set) on which the eigenproblem is solved.
+
+use crate::elements::{
+    beam_frame, beam_mass_local, beam_stiffness_local, beam_transform, grid_to_point, point_mass,
+    tensor_to_basic, vector_to_basic, BeamSection, Dense,
+};
+use aeroflutter_bulk::cards::*;
+use aeroflutter_bulk::spec::{Dofs, Orientation};
+use aeroflutter_bulk::{CaseRequests, Deck, Diagnostic, Loc};
+use aeroflutter_model::{coord::sub, Model};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+
+/// A DOF as a combination Σ c u_i of other DOFs.
+type Combination = Vec<(usize, f64)>;
+
+/// A dependent-DOF equation u_dof = row, with the rigid element that made it.
+struct Equation {
+    dof: usize,
+    row: Combination,
+    card: String,
+    loc: Loc,
+}
+
+/// A rod's data, from a CROD + PROD or a CONROD.
+struct Rod {
+    label: String,
+    loc: Loc,
+    ends: [i32; 2],
+    mid: i32,
+    a: f64,
+    j: f64,
+    nsm: f64,
+}
+
+/// Sparse symmetric matrix as triplets (both triangles stored).
+#[derive(Debug, Default, Clone)]
+pub struct Triplets {
+    pub entries: Vec<(usize, usize, f64)>,
+}
+
+impl Triplets {
+    fn add(&mut self, i: usize, j: usize, v: f64) {
+        if v != 0.0 {
+            self.entries.push((i, j, v));
+        }
+    }
+}
+
+/// How a g-set DOF enters the free set: free (its a-set index), constrained (zero), or dependent
+/// (a combination of a-set DOFs).
+#[derive(Debug, Clone)]
+enum Class {
+    Free(usize),
+    Spc,
+    Dependent(Vec<(usize, f64)>),
+}
+
+/// The assembled system and its reduction to the a-set.
+#[derive(Debug, Clone)]
+pub struct System {
+    /// Grid IDs in g-set order (6 DOFs each: T1 T2 T3 R1 R2 R3 in the grid's CD system).
+    pub grid_ids: Vec<i32>,
+    pub k_gg: Triplets,
+    pub m_gg: Triplets,
+    classes: Vec<Class>,
+    /// Number of a-set DOFs.
+    pub n_a: usize,
+    /// DOFs removed by AUTOSPC: (grid, component).
+    pub autospc: Vec<(i32, u8)>,
+    pub warnings: Vec<Diagnostic>,
+}
+
+/// Cards of the deck that describe structure but are not handled by the modal solution yet.
+fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
+    let b = &deck.bulk;
+    let mut out = Vec::new();
+    let mut first = |name: &str, loc: Option<Loc>| {
+        if let Some(l) = loc {
+            out.push((name.to_string(), l));
+        }
+    };
+    first("CQUAD4", b.cquad4s.first().map(|e| e.loc));
+    first("CTRIA3", b.ctria3s.first().map(|e| e.loc));
+    first("RBE3", b.rbe3s.first().map(|e| e.loc));
+    let mut seen = BTreeSet::new();
+    for e in &b.unsupported {
+        let n = e.card.name.as_str();
+        let structural = (n.starts_with('C') && !n.starts_with("CORD") && !n.starts_with("CAERO"))
+            || (n.starts_with('R') && n != "RESTART")
+            || matches!(
+                n,
+                "MPC" | "MPCADD" | "GENEL" | "SPOINT" | "EPOINT" | "SEQGP"
+            );
+        if structural && n != "PLOTEL" && seen.insert(n.to_string()) {
+            out.push((n.to_string(), e.loc));
+        }
+    }
+    out
+}
+
+struct Builder<'a> {
+    deck: &'a Deck,
+    model: &'a Model,
+    k: Triplets,
+    m: Triplets,
+    errors: Vec<Diagnostic>,
+    warnings: Vec<Diagnostic>,
+    wtmass: f64,
+    coupled: bool,
+}
+
+impl<'a> Builder<'a> {
+    fn err(&mut self, loc: Loc, card: String, msg: impl Into<String>) {
+        let f = self.deck.file(loc).to_string();
+        self.errors.push(Diagnostic::error(&f, loc.line, card, msg));
+    }
+
+    fn dof(&self, grid: i32, c: u8) -> Option<usize> {
+        self.model
+            .grid_index(grid)
+            .map(|i| i * 6 + usize::from(c) - 1)
+    }
+
+    /// Adds a 12×12 (two grids) or 6×6 (one grid) element matrix.
+    fn scatter(&mut self, grids: &[i32], mat: &Dense, mass: bool) {
+        let mut idx = Vec::with_capacity(grids.len() * 6);
+        for &g in grids {
+            let base = self
+                .model
+                .grid_index(g)
+                .expect("grids checked by the model")
+                * 6;
+            idx.extend(base..base + 6);
+        }
+        let scale = if mass { self.wtmass } else { 1.0 };
+        let t = if mass { &mut self.m } else { &mut self.k };
+        for (i, &gi) in idx.iter().enumerate() {
+            for (j, &gj) in idx.iter().enumerate() {
+                t.add(gi, gj, scale * mat.get(i, j));
+            }
+        }
+    }
+
+    fn material(&self, mid: i32) -> Option<(f64, f64, f64)> {
+        let m = self.deck.bulk.mat1s.iter().find(|m| m.mid == mid)?;
+        let (e, g, _) = m.moduli();
+        Some((e, g, m.rho))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn line_element(
+        &mut self,
+        label: String,
+        loc: Loc,
+        ends: [i32; 2],
+        orientation: &Orientation,
+        offsets: [[f64; 3]; 2],
+        section: BeamSection,
+        i_polar: f64,
+        vector_in_basic: bool,
+    ) {
+        let (ga, gb) = (self.model.grid(ends[0]), self.model.grid(ends[1]));
+        let (Some(ga), Some(gb)) = (ga, gb) else {
+            return;
+        };
+        let v = match orientation {
+            Orientation::Vector(v) if vector_in_basic => *v,
+            Orientation::Vector(v) => vector_to_basic(*v, &ga.cd_axes),
+            Orientation::Grid(g0) => match self.model.grid(*g0) {
+                Some(g) => sub(g.x, ga.x),
+                None => return,
+            },
+            Orientation::Default => return,
+        };
+        let wa = vector_to_basic(offsets[0], &ga.cd_axes);
+        let wb = vector_to_basic(offsets[1], &gb.cd_axes);
+        let xa = [ga.x[0] + wa[0], ga.x[1] + wa[1], ga.x[2] + wa[2]];
+        let xb = [gb.x[0] + wb[0], gb.x[1] + wb[1], gb.x[2] + wb[2]];
+        let Some((l, frame)) = beam_frame(xa, xb, v) else {
+            self.err(
+                loc,
+                label,
+                "zero length, or an orientation vector parallel to the element axis",
+            );
+            return;
+        };
+        let a = beam_transform(&frame, [&ga.cd_axes, &gb.cd_axes], [wa, wb]);
+        let k = beam_stiffness_local(&section, l).congruence(&a);
+        let m = beam_mass_local(section.mass_per_length, i_polar, l, self.coupled).congruence(&a);
+        self.scatter(&ends, &k, false);
+        self.scatter(&ends, &m, true);
+    }
+
+    fn bars(&mut self) {
+        let b = &self.deck.bulk;
+        let baror = b.barors.first().map(|o| &o.card);
+        for e in &b.cbars {
+            let label = format!("CBAR {}", e.eid);
+            let d = e.with_defaults(baror);
+            if e.pa.is_some_and(|p| !p.is_empty()) || e.pb.is_some_and(|p| !p.is_empty()) {
+                self.err(
+                    e.loc,
+                    label,
+                    "pin flags PA/PB are not supported by the modal solution yet",
+                );
+                continue;
+            }
+            let offt = d.offt.as_bytes();
+            if offt[1] == b'O' || offt[2] == b'O' {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "OFFT = {}: offsets in the element system are not supported yet",
+                        d.offt
+                    ),
+                );
+                continue;
+            }
+            let Some(p) = b.pbars.iter().find(|p| p.pid == d.pid) else {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "property {} is a PBARL, which the modal solution does not support yet",
+                        d.pid
+                    ),
+                );
+                continue;
+            };
+            if p.i12 != 0.0 {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "PBAR {} has I12 = {}: unsymmetric sections are not supported yet",
+                        p.pid, p.i12
+                    ),
+                );
+                continue;
+            }
+            let Some((em, gm, rho)) = self.material(p.mid) else {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "material {} is not a MAT1; other materials are not supported for bars yet",
+                        p.mid
+                    ),
+                );
+                continue;
+            };
+            let section = BeamSection {
+                e: em,
+                g: gm,
+                a: p.a,
+                i1: p.i1,
+                i2: p.i2,
+                j: p.j,
+                k1: p.k1,
+                k2: p.k2,
+                mass_per_length: rho * p.a + p.nsm,
+            };
+            let offsets = [[e.w1a, e.w2a, e.w3a], [e.w1b, e.w2b, e.w3b]];
+            self.line_element(
+                label,
+                e.loc,
+                [e.ga, e.gb],
+                &d.orientation,
+                offsets,
+                section,
+                0.0,
+                offt[0] == b'B',
+            );
+        }
+        let beamor = b.beamors.first().map(|o| &o.card);
+        for e in &b.cbeams {
+            let label = format!("CBEAM {}", e.eid);
+            let d = e.with_defaults(beamor);
+            if e.pa.is_some_and(|p| !p.is_empty()) || e.pb.is_some_and(|p| !p.is_empty()) {
+                self.err(
+                    e.loc,
+                    label,
+                    "pin flags PA/PB are not supported by the modal solution yet",
+                );
+                continue;
+            }
+            let basic_vector = match &d.flag {
+                BeamFlag::Offt(o) if o.as_bytes()[1] == b'O' || o.as_bytes()[2] == b'O' => {
+                    self.err(
+                        e.loc,
+                        label,
+                        format!("OFFT = {o}: offsets in the element system are not supported yet"),
+                    );
+                    continue;
+                }
+                BeamFlag::Offt(o) => o.starts_with('B'),
+                BeamFlag::Bit(_) => {
+                    self.err(e.loc, label, "BIT (built-in twist) is not supported yet");
+                    continue;
+                }
+            };
+            let Some(p) = b.pbeams.iter().find(|p| p.pid == d.pid) else {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "property {} is a PBEAML, which the modal solution does not support yet",
+                        d.pid
+                    ),
+                );
+                continue;
+            };
+            let (sa, sb) = (&p.stations[0], p.stations.last().expect("end B"));
+            let uniform = p.stations.iter().all(|s| {
+                (s.a, s.i1, s.i2, s.i12, s.j, s.nsm) == (sa.a, sa.i1, sa.i2, sa.i12, sa.j, sa.nsm)
+            });
+            let plain = [
+                p.n1a, p.n2a, p.n1b, p.n2b, p.m1a, p.m2a, p.m1b, p.m2b, p.cw_a, p.cw_b, p.nsi_a,
+                p.nsi_b,
+            ]
+            .iter()
+            .all(|x| *x == 0.0);
+            if !uniform || !plain || sa.i12 != 0.0 || sb.i12 != 0.0 {
+                self.err(
+                    e.loc,
+                    label,
+                    format!("PBEAM {}: tapered sections, I12, neutral-axis or mass offsets (N, M), warping and NSI are not supported yet", p.pid),
+                );
+                continue;
+            }
+            let Some((em, gm, rho)) = self.material(p.mid) else {
+                self.err(e.loc, label, format!("material {} is not a MAT1; other materials are not supported for beams yet", p.mid));
+                continue;
+            };
+            let section = BeamSection {
+                e: em,
+                g: gm,
+                a: sa.a,
+                i1: sa.i1,
+                i2: sa.i2,
+                j: sa.j,
+                k1: Some(p.k1),
+                k2: Some(p.k2),
+                mass_per_length: rho * sa.a + sa.nsm,
+            };
+            // Beam mass includes the torsional inertia ρ(I1 + I2) of the section.
+            let i_polar = rho * (sa.i1 + sa.i2);
+            let offsets = [[e.w1a, e.w2a, e.w3a], [e.w1b, e.w2b, e.w3b]];
+            self.line_element(
+                label,
+                e.loc,
+                [e.ga, e.gb],
+                &d.orientation,
+                offsets,
+                section,
+                i_polar,
+                basic_vector,
+            );
+        }
+    }
+
+    fn rods(&mut self) {
+        let b = &self.deck.bulk;
+        let mut rods: Vec<Rod> = Vec::new();
+        for e in &b.crods {
+            if let Some(p) = b.prods.iter().find(|p| p.pid == e.pid) {
+                let label = format!("CROD {}", e.eid);
+                rods.push(Rod {
+                    label,
+                    loc: e.loc,
+                    ends: [e.g1, e.g2],
+                    mid: p.mid,
+                    a: p.a,
+                    j: p.j,
+                    nsm: p.nsm,
+                });
+            }
+        }
+        for e in &b.conrods {
+            let label = format!("CONROD {}", e.eid);
+            rods.push(Rod {
+                label,
+                loc: e.loc,
+                ends: [e.g1, e.g2],
+                mid: e.mid,
+                a: e.a,
+                j: e.j,
+                nsm: e.nsm,
+            });
+        }
+        for Rod {
+            label,
+            loc,
+            ends,
+            mid,
+            a,
+            j,
+            nsm,
+        } in rods
+        {
+            let Some((e, g, rho)) = self.material(mid) else {
+                self.err(loc, label, format!("material {mid} is not a MAT1"));
+                continue;
+            };
+            let (Some(ga), Some(gb)) = (self.model.grid(ends[0]), self.model.grid(ends[1])) else {
+                continue;
+            };
+            // Any vector not along the axis serves as orientation: a rod has no bending.
+            let d = sub(gb.x, ga.x);
+            let v = if d[0].abs() <= d[1].abs().min(d[2].abs()) {
+                [1.0, 0.0, 0.0]
+            } else if d[1].abs() <= d[2].abs() {
+                [0.0, 1.0, 0.0]
+            } else {
+                [0.0, 0.0, 1.0]
+            };
+            let Some((l, frame)) = beam_frame(ga.x, gb.x, v) else {
+                self.err(loc, label, "zero length");
+                continue;
+            };
+            let section = BeamSection {
+                e,
+                g,
+                a,
+                i1: 0.0,
+                i2: 0.0,
+                j,
+                k1: None,
+                k2: None,
+                mass_per_length: rho * a + nsm,
+            };
+            let t = beam_transform(&frame, [&ga.cd_axes, &gb.cd_axes], [[0.0; 3]; 2]);
+            let k = beam_stiffness_local(&section, l).congruence(&t);
+            // Rod mass: half at each end (lumped) or the consistent [2 1; 1 2]/6 in all three translations.
+            let m_l = section.mass_per_length * l;
+            let mut ml = Dense::zeros(12);
+            for i in 0..3 {
+                if self.coupled {
+                    ml.add(i, i, m_l / 3.0);
+                    ml.add(6 + i, 6 + i, m_l / 3.0);
+                    ml.add(i, 6 + i, m_l / 6.0);
+                    ml.add(6 + i, i, m_l / 6.0);
+                } else {
+                    ml.add(i, i, m_l / 2.0);
+                    ml.add(6 + i, 6 + i, m_l / 2.0);
+                }
+            }
+            let m = ml.congruence(&t);
+            self.scatter(&ends, &k, false);
+            self.scatter(&ends, &m, true);
+        }
+    }
+
+    /// A scalar element between (g1, c1) and (g2, c2); a missing end is grounded.
+    fn scalar(&mut self, ends: [(Option<i32>, Option<Dofs>); 2], value: f64, mass: bool) {
+        let mut dofs = Vec::new();
+        for (g, c) in ends {
+            if let (Some(g), Some(c)) = (g.filter(|&g| g > 0), c) {
+                if let Some(comp) = c.components().next().filter(|&c| c > 0) {
+                    if let Some(d) = self.dof(g, comp) {
+                        dofs.push(d);
+                    }
+                }
+            }
+        }
+        let scale = if mass { self.wtmass } else { 1.0 };
+        let t = if mass { &mut self.m } else { &mut self.k };
+        match dofs.as_slice() {
+            [a] => t.add(*a, *a, scale * value),
+            [a, b] => {
+                t.add(*a, *a, scale * value);
+                t.add(*b, *b, scale * value);
+                t.add(*a, *b, -scale * value);
+                t.add(*b, *a, -scale * value);
+            }
+            _ => {}
+        }
+    }
+
+    fn scalars(&mut self) {
+        let b = &self.deck.bulk;
+        let pelas: HashMap<i32, f64> = b
+            .pelass
+            .iter()
+            .flat_map(|p| [Some((p.pid1, p.k1)), p.pid2.zip(p.k2)])
+            .flatten()
+            .collect();
+        let pmass: HashMap<i32, f64> = b
+            .pmasss
+            .iter()
+            .flat_map(|p| {
+                [
+                    Some((p.pid1, p.m1)),
+                    p.pid2.zip(p.m2),
+                    p.pid3.zip(p.m3),
+                    p.pid4.zip(p.m4),
+                ]
+            })
+            .flatten()
+            .collect();
+        for e in &b.celas1s {
+            if let Some(&k) = pelas.get(&e.pid) {
+                self.scalar([(e.g1, e.c1), (e.g2, e.c2)], k, false);
+            }
+        }
+        for e in &b.celas2s {
+            self.scalar([(e.g1, e.c1), (e.g2, e.c2)], e.k, false);
+        }
+        for e in &b.cmass1s {
+            if let Some(&m) = pmass.get(&e.pid) {
+                self.scalar([(e.g1, e.c1), (e.g2, e.c2)], m, true);
+            }
+        }
+        for e in &b.cmass2s {
+            self.scalar([(e.g1, e.c1), (e.g2, e.c2)], e.m, true);
+        }
+    }
+
+    fn concentrated_masses(&mut self) {
+        let b = &self.deck.bulk;
+        for e in &b.conm2s {
+            let Some(g) = self.model.grid(e.g) else {
+                continue;
+            };
+            // CID = -1: X is the CG in basic; otherwise X is the offset from the grid in CID (at the grid).
+            let (r, axes) = match e.cid {
+                -1 => (
+                    sub([e.x1, e.x2, e.x3], g.x),
+                    aeroflutter_model::CoordSys::basic().axes,
+                ),
+                c => match self.model.coords.get(&c) {
+                    Some(cs) => {
+                        let ax = cs.axes_at(g.x);
+                        (vector_to_basic([e.x1, e.x2, e.x3], &ax), ax)
+                    }
+                    None => continue,
+                },
+            };
+            // Inertia about the CG: products of inertia enter with a minus sign (MSC QRG, CONM2).
+            let i = [
+                [e.i11, -e.i21, -e.i31],
+                [-e.i21, e.i22, -e.i32],
+                [-e.i31, -e.i32, e.i33],
+            ];
+            let i_basic = tensor_to_basic(i, &axes);
+            let m6 = point_mass(e.m, i_basic, r, &g.cd_axes);
+            let mut d = Dense::zeros(6);
+            for p in 0..6 {
+                for q in 0..6 {
+                    d.add(p, q, m6[p][q]);
+                }
+            }
+            self.scatter(&[e.g], &d, true);
+        }
+        for e in &b.conm1s {
+            let Some(g) = self.model.grid(e.g) else {
+                continue;
+            };
+            let Some(cs) = self.model.coords.get(&e.cid) else {
+                continue;
+            };
+            let mut full = [[0.0; 6]; 6];
+            let mut k = 0;
+            for i in 0..6 {
+                for j in 0..=i {
+                    full[i][j] = e.m[k];
+                    full[j][i] = e.m[k];
+                    k += 1;
+                }
+            }
+            // u_cid = A u_basic with A = blockdiag(axes); u_basic = Cᵀ u_cd: M_cd = (A Cᵀ)ᵀ M (A Cᵀ).
+            let ax = cs.axes_at(g.x);
+            let t = grid_to_point(&g.cd_axes, [0.0; 3]);
+            let mut at = [[0.0; 6]; 6];
+            for blk in 0..2 {
+                for i in 0..3 {
+                    for j in 0..6 {
+                        at[blk * 3 + i][j] = (0..3).map(|q| ax[i][q] * t[blk * 3 + q][j]).sum();
+                    }
+                }
+            }
+            let mut d = Dense::zeros(6);
+            for p in 0..6 {
+                for q in 0..6 {
+                    let v: f64 = (0..6)
+                        .flat_map(|i| (0..6).map(move |j| (i, j)))
+                        .map(|(i, j)| at[i][p] * full[i][j] * at[j][q])
+                        .sum();
+                    d.add(p, q, v);
+                }
+            }
+            self.scatter(&[e.g], &d, true);
+        }
+    }
+}
+
+/// Dependent-DOF equations u_d = Σ c u_i from the rigid elements, in the grids' CD components.
+fn rigid_equations(deck: &Deck, model: &Model, errors: &mut Vec<Diagnostic>) -> Vec<Equation> {
+    let mut eqs = Vec::new();
+    let dof = |g: i32, c: usize| model.grid_index(g).map(|i| i * 6 + c);
+    let b = &deck.bulk;
+    // A rigid body with motion q (basic u, θ at point p): the CD components of grid `g` are P q.
+    let rows_at = |g: i32, p: [f64; 3]| -> Option<[[f64; 6]; 6]> {
+        let gr = model.grid(g)?;
+        // u_g,basic = u + θ × (x_g − p) = T(r) q, with r = x_g − p; then u_cd = C u_basic.
+        let t = grid_to_point(&aeroflutter_model::CoordSys::basic().axes, sub(gr.x, p));
+        let c = &gr.cd_axes;
+        let mut out = [[0.0; 6]; 6];
+        for blk in 0..2 {
+            for i in 0..3 {
+                for j in 0..6 {
+                    out[blk * 3 + i][j] = (0..3).map(|k| c[i][k] * t[blk * 3 + k][j]).sum();
+                }
+            }
+        }
+        Some(out)
+    };
+    for e in &b.rbe2s {
+        let Some(gn) = model.grid(e.gn) else { continue };
+        let p = gn.x;
+        let Some(pn) = rows_at(e.gn, p) else { continue };
+        // q = Pn⁻¹ u_n; Pn is the block-orthogonal CD rotation at the independent grid: its inverse is its transpose.
+        for m in e.gm.iter() {
+            let Some(pm) = rows_at(m, p) else { continue };
+            for c in e.cm.components().filter(|&c| c > 0) {
+                let r = usize::from(c) - 1;
+                let mut row = Vec::new();
+                for j in 0..6 {
+                    // (Pm Pnᵀ)[r][j]
+                    let v: f64 = (0..6).map(|k| pm[r][k] * pn[j][k]).sum();
+                    if v.abs() > 1e-14 {
+                        if let Some(d) = dof(e.gn, j) {
+                            row.push((d, v));
+                        }
+                    }
+                }
+                if let Some(d) = dof(m, r) {
+                    eqs.push(Equation {
+                        dof: d,
+                        row,
+                        card: format!("RBE2 {}", e.eid),
+                        loc: e.loc,
+                    });
+                }
+            }
+        }
+    }
+    for e in &b.rbars {
+        let label = format!("RBAR {}", e.eid);
+        let (Some(ga), Some(_)) = (model.grid(e.ga), model.grid(e.gb)) else {
+            continue;
+        };
+        let p = ga.x;
+        let (Some(pa), Some(pb)) = (rows_at(e.ga, p), rows_at(e.gb, p)) else {
+            continue;
+        };
+        let ([cna, cnb], [mut cma, mut cmb]) = e.components();
+        if cma.is_empty() && cmb.is_empty() {
+            cma = Dofs(Dofs::ALL.0 & !cna.0);
+            cmb = Dofs(Dofs::ALL.0 & !cnb.0);
+        }
+        let rows = |d: Dofs, pm: &[[f64; 6]; 6], g: i32| -> Vec<([f64; 6], usize)> {
+            d.components()
+                .filter(|&c| c > 0)
+                .filter_map(|c| dof(g, usize::from(c) - 1).map(|x| (pm[usize::from(c) - 1], x)))
+                .collect()
+        };
+        let ind: Vec<([f64; 6], usize)> = rows(cna, &pa, e.ga)
+            .into_iter()
+            .chain(rows(cnb, &pb, e.gb))
+            .collect();
+        if ind.len() != 6 {
+            let f = deck.file(e.loc).to_string();
+            errors.push(Diagnostic::error(
+                &f,
+                e.loc.line,
+                label,
+                format!(
+                    "CNA and CNB together must hold 6 independent components, found {}",
+                    ind.len()
+                ),
+            ));
+            continue;
+        }
+        // Solve P_I X = I for X = P_I⁻¹ (6×6, Gaussian elimination with partial pivoting).
+        let mut a: Vec<[f64; 12]> = ind
+            .iter()
+            .enumerate()
+            .map(|(i, (r, _))| {
+                let mut row = [0.0; 12];
+                row[..6].copy_from_slice(r);
+                row[6 + i] = 1.0;
+                row
+            })
+            .collect();
+        let mut singular = false;
+        for col in 0..6 {
+            let piv = (col..6)
+                .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
+                .expect("rows");
+            if a[piv][col].abs() < 1e-12 {
+                singular = true;
+                break;
+            }
+            a.swap(col, piv);
+            let d = a[col][col];
+            for v in a[col].iter_mut() {
+                *v /= d;
+            }
+            for r in 0..6 {
+                if r != col {
+                    let f = a[r][col];
+                    if f != 0.0 {
+                        let pivot_row = a[col];
+                        for (v, pv) in a[r].iter_mut().zip(pivot_row) {
+                            *v -= f * pv;
+                        }
+                    }
+                }
+            }
+        }
+        if singular {
+            let f = deck.file(e.loc).to_string();
+            errors.push(Diagnostic::error(
+                &f,
+                e.loc.line,
+                label,
+                "the independent components CNA/CNB do not fix the rigid motion of the bar",
+            ));
+            continue;
+        }
+        let inv: Vec<[f64; 6]> = a.iter().map(|r| r[6..].try_into().expect("6")).collect();
+        for (prow, d) in rows(cma, &pa, e.ga).into_iter().chain(rows(cmb, &pb, e.gb)) {
+            // u_d = prow · q = prow · P_I⁻¹ u_I
+            let mut row = Vec::new();
+            for (k, (_, di)) in ind.iter().enumerate() {
+                let v: f64 = (0..6).map(|j| prow[j] * inv[j][k]).sum();
+                if v.abs() > 1e-14 {
+                    row.push((*di, v));
+                }
+            }
+            eqs.push(Equation {
+                dof: d,
+                row,
+                card: label.clone(),
+                loc: e.loc,
+            });
+        }
+    }
+    eqs
+}
+
+/// The SPC set of a subcase: SPC and SPC1 cards of the set, or of the sets an SPCADD lists.
+fn spc_dofs(
+    deck: &Deck,
+    model: &Model,
+    sid: i32,
+    warnings: &mut Vec<Diagnostic>,
+) -> BTreeSet<usize> {
+    let b = &deck.bulk;
+    let mut sets = vec![sid];
+    if let Some(add) = b.spcadds.iter().find(|a| a.sid == sid) {
+        sets = add.sets.clone();
+    }
+    let mut out = BTreeSet::new();
+    let dof = |g: i32, c: u8| model.grid_index(g).map(|i| i * 6 + usize::from(c) - 1);
+    for s in sets {
+        for e in b.spc1s.iter().filter(|e| e.sid == s) {
+            for g in e.grids.iter() {
+                for c in e.c.components().filter(|&c| c > 0) {
+                    out.extend(dof(g, c));
+                }
+            }
+        }
+        for e in b.spcs.iter().filter(|e| e.sid == s) {
+            for (g, c, d) in [(Some(e.g1), Some(e.c1), e.d1), (e.g2, e.c2, e.d2)] {
+                let (Some(g), Some(c)) = (g, c) else { continue };
+                if d != 0.0 {
+                    let f = deck.file(e.loc).to_string();
+                    warnings.push(Diagnostic::warning(&f, e.loc.line, format!("SPC {}", e.sid), format!("enforced displacement {d} of grid {g} is ignored in normal modes (the DOF is held at zero)")));
+                }
+                for c in c.components().filter(|&c| c > 0) {
+                    out.extend(dof(g, c));
+                }
+            }
+        }
+    }
+    out
+}
+
+impl System {
+    /// Assembles K and M of the deck's structure and reduces them with the subcase's constraints.
+    pub fn build(
+        deck: &Deck,
+        model: &Model,
+        requests: &CaseRequests,
+    ) -> Result<System, Vec<Diagnostic>> {
+        let mut errors = Vec::new();
+        for (name, loc) in unsupported_structural(deck) {
+            let f = deck.file(loc).to_string();
+            errors.push(Diagnostic::error(&f, loc.line, name.clone(), format!("{name} is not supported by the normal-modes solution yet; the modes would be wrong without it")));
+        }
+        let param_real = |n: &str| deck.bulk.param(n).and_then(|p| p.real());
+        let mut b = Builder {
+            deck,
+            model,
+            k: Triplets::default(),
+            m: Triplets::default(),
+            errors: Vec::new(),
+            warnings: Vec::new(),
+            wtmass: param_real("WTMASS").unwrap_or(1.0),
+            coupled: param_real("COUPMASS").is_some_and(|v| v > 0.0),
+        };
+        b.bars();
+        b.rods();
+        b.scalars();
+        b.concentrated_masses();
+        errors.append(&mut b.errors);
+        let mut warnings = b.warnings;
+        let eqs = rigid_equations(deck, model, &mut errors);
+        let n_g = model.grids.len() * 6;
+        // Classes of the g-set DOFs: PS and the subcase's SPCs, then the dependent ones.
+        let mut spc = BTreeSet::new();
+        for (i, g) in model.grids.iter().enumerate() {
+            for c in g.ps.components().filter(|&c| c > 0) {
+                spc.insert(i * 6 + usize::from(c) - 1);
+            }
+        }
+        if let Some(s) = requests.spc {
+            spc.extend(spc_dofs(deck, model, s as i32, &mut warnings));
+        }
+        let name_of =
+            |d: usize| format!("component {} of grid {}", d % 6 + 1, model.grids[d / 6].id);
+        let mut dependent: HashMap<usize, Equation> = HashMap::new();
+        for eq in eqs {
+            let d = eq.dof;
+            let f = deck.file(eq.loc).to_string();
+            let msg = if let Some(prev) = dependent.get(&d) {
+                let at = format!("{}:{}", deck.file(prev.loc), prev.loc.line);
+                format!(
+                    "{} is already dependent in {} at {at}",
+                    name_of(d),
+                    prev.card
+                )
+            } else if spc.contains(&d) {
+                format!(
+                    "{} is dependent here and also constrained by an SPC or PS",
+                    name_of(d)
+                )
+            } else {
+                dependent.insert(d, eq);
+                continue;
+            };
+            errors.push(Diagnostic::error(&f, eq.loc.line, eq.card.clone(), msg));
+        }
+        if !errors.is_empty() {
+            return Err(errors);
+        }
+        // Resolve chains: a dependent DOF expressed through other dependent DOFs.
+        let mut resolved: HashMap<usize, Combination> = HashMap::new();
+        let mut keys: Vec<usize> = dependent.keys().copied().collect();
+        keys.sort_unstable();
+        for &d in &keys {
+            let mut stack = BTreeSet::new();
+            if let Err(cycle) = resolve(d, &dependent, &mut resolved, &mut stack) {
+                let eq = &dependent[&cycle];
+                let f = deck.file(eq.loc).to_string();
+                errors.push(Diagnostic::error(
+                    &f,
+                    eq.loc.line,
+                    eq.card.clone(),
+                    format!(
+                        "rigid elements form a closed loop through {}",
+                        name_of(cycle)
+                    ),
+                ));
+                return Err(errors);
+            }
+        }
+        // Free DOFs so far; AUTOSPC then removes those without stiffness.
+        let is_free =
+            |d: usize, spc: &BTreeSet<usize>| !spc.contains(&d) && !dependent.contains_key(&d);
+        let autospc_on = requests.autospc.unwrap_or(true)
+            && deck.bulk.param("AUTOSPC").is_none_or(|p| !matches!(p.values.first(), Some(aeroflutter_bulk::Value::Char(s)) if s == "NO"));
+        let mut autospc = Vec::new();
+        if autospc_on {
+            let removed = singular_dofs(&b.k, &resolved, n_g, |d| is_free(d, &spc));
+            for d in removed {
+                autospc.push((model.grids[d / 6].id, (d % 6 + 1) as u8));
+                spc.insert(d);
+            }
+        }
+        let mut classes = Vec::with_capacity(n_g);
+        let mut n_a = 0;
+        let mut a_index = vec![usize::MAX; n_g];
+        for d in 0..n_g {
+            if is_free(d, &spc) {
+                a_index[d] = n_a;
+                n_a += 1;
+            }
+        }
+        for d in 0..n_g {
+            classes.push(if a_index[d] != usize::MAX {
+                Class::Free(a_index[d])
+            } else if let Some(row) = resolved.get(&d) {
+                let r: Vec<(usize, f64)> = row
+                    .iter()
+                    .filter(|(g, _)| a_index[*g] != usize::MAX)
+                    .map(|&(g, c)| (a_index[g], c))
+                    .collect();
+                Class::Dependent(r)
+            } else {
+                Class::Spc
+            });
+        }
+        Ok(System {
+            grid_ids: model.grids.iter().map(|g| g.id).collect(),
+            k_gg: b.k,
+            m_gg: b.m,
+            classes,
+            n_a,
+            autospc,
+            warnings,
+        })
+    }
+
+    /// K and M reduced to the a-set, dense (row-major n_a × n_a).
+    pub fn reduced(&self) -> (Dense, Dense) {
+        (self.reduce(&self.k_gg), self.reduce(&self.m_gg))
+    }
+
+    fn rows(&self, d: usize) -> Vec<(usize, f64)> {
+        match &self.classes[d] {
+            Class::Free(a) => vec![(*a, 1.0)],
+            Class::Spc => Vec::new(),
+            Class::Dependent(r) => r.clone(),
+        }
+    }
+
+    fn reduce(&self, t: &Triplets) -> Dense {
+        let mut out = Dense::zeros(self.n_a);
+        let mut cache: HashMap<usize, Vec<(usize, f64)>> = HashMap::new();
+        for &(i, j, v) in &t.entries {
+            let ri = cache.entry(i).or_insert_with(|| self.rows(i)).clone();
+            let rj = cache.entry(j).or_insert_with(|| self.rows(j)).clone();
+            for &(a, ca) in &ri {
+                for &(bb, cb) in &rj {
+                    out.add(a, bb, ca * cb * v);
+                }
+            }
+        }
+        out
+    }
+
+    /// Expands an a-set vector to the g-set (dependent DOFs from their equations, constrained ones zero).
+    pub fn expand(&self, x_a: &[f64]) -> Vec<f64> {
+        self.classes
+            .iter()
+            .map(|c| match c {
+                Class::Free(a) => x_a[*a],
+                Class::Spc => 0.0,
+                Class::Dependent(r) => r.iter().map(|&(a, c)| c * x_a[a]).sum(),
+            })
+            .collect()
+    }
+
+    /// The (grid, component) of each a-set DOF.
+    pub fn a_set(&self) -> Vec<(i32, u8)> {
+        let mut out = vec![(0, 0); self.n_a];
+        for (d, c) in self.classes.iter().enumerate() {
+            if let Class::Free(a) = c {
+                out[*a] = (self.grid_ids[d / 6], (d % 6 + 1) as u8);
+            }
+        }
+        out
+    }
+}
+
+/// Substitutes dependent DOFs into one another until each is a combination of non-dependent DOFs.
+fn resolve(
+    d: usize,
+    dep: &HashMap<usize, Equation>,
+    done: &mut HashMap<usize, Combination>,
+    stack: &mut BTreeSet<usize>,
+) -> Result<(), usize> {
+    if done.contains_key(&d) {
+        return Ok(());
+    }
+    if !stack.insert(d) {
+        return Err(d);
+    }
+    let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
+    for &(i, c) in &dep[&d].row {
+        if dep.contains_key(&i) {
+            resolve(i, dep, done, stack)?;
+            for &(j, cj) in &done[&i] {
+                *acc.entry(j).or_insert(0.0) += c * cj;
+            }
+        } else {
+            *acc.entry(i).or_insert(0.0) += c;
+        }
+    }
+    stack.remove(&d);
+    done.insert(
+        d,
+        acc.into_iter().filter(|(_, c)| c.abs() > 1e-15).collect(),
+    );
+    Ok(())
+}
+
+/// AUTOSPC: per grid, the 3×3 translational and rotational blocks of the stiffness over its free DOFs
+/// (dependent DOFs substituted); each direction whose stiffness is below 1e-8 of the block's largest
+/// (or all, for a zero block) removes the free component that follows it most closely.
+fn singular_dofs(
+    k: &Triplets,
+    resolved: &HashMap<usize, Vec<(usize, f64)>>,
+    n_g: usize,
+    free: impl Fn(usize) -> bool,
+) -> Vec<usize> {
+    // Diagonal 3×3 blocks of the g-set stiffness projected on the free DOFs.
+    let mut blocks: HashMap<usize, [[f64; 3]; 3]> = HashMap::new();
+    let project = |d: usize| -> Vec<(usize, f64)> {
+        if free(d) {
+            vec![(d, 1.0)]
+        } else if let Some(r) = resolved.get(&d) {
+            r.iter().filter(|(g, _)| free(*g)).copied().collect()
+        } else {
+            Vec::new()
+        }
+    };
+    for &(i, j, v) in &k.entries {
+        for (a, ca) in project(i) {
+            for (b, cb) in project(j) {
+                if a / 3 == b / 3 {
+                    blocks.entry(a / 3).or_insert([[0.0; 3]; 3])[a % 3][b % 3] += ca * cb * v;
+                }
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for blk in 0..n_g / 3 {
+        let dofs: Vec<usize> = (0..3).filter(|&i| free(blk * 3 + i)).collect();
+        if dofs.is_empty() {
+            continue;
+        }
+        let b = blocks.get(&blk).copied().unwrap_or([[0.0; 3]; 3]);
+        let n = dofs.len();
+        let sub = faer::Mat::<f64>::from_fn(n, n, |i, j| b[dofs[i]][dofs[j]]);
+        let Ok(eig) = sub.self_adjoint_eigen(faer::Side::Lower) else {
+            continue;
+        };
+        let s = eig.S().column_vector();
+        let u = eig.U();
+        let max = (0..n).map(|i| s[i].abs()).fold(0.0, f64::max);
+        let mut taken = BTreeSet::new();
+        for e in 0..n {
+            if max == 0.0 || s[e].abs() <= 1e-8 * max {
+                let pick = (0..n)
+                    .filter(|i| !taken.contains(i))
+                    .max_by(|&x, &y| u[(x, e)].abs().total_cmp(&u[(y, e)].abs()));
+                if let Some(p) = pick {
+                    taken.insert(p);
+                    out.push(blk * 3 + dofs[p]);
+                }
+            }
+        }
+    }
+    out.sort_unstable();
+    out
+}

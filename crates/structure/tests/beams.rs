@@ -1,0 +1,92 @@
+//! Analytic checks of the beam, rod, spring and mass elements through the whole modal solution.
+
+use aeroflutter_bulk::read_str;
+
+fn modes(deck: &str) -> Vec<f64> {
+    let d = read_str("t.bdf", deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let (model, diags) = aeroflutter_model::build(&d);
+    assert!(model.is_some(), "{diags:?}");
+    let sub = &d.case.resolved_subcases()[0];
+    let m = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap();
+    m.modes.iter().map(|m| m.frequency_hz).collect()
+}
+
+/// A cantilever along x of `n` CBARs: E = 7e10, I1 = I2 = 1e-8, A = 1e-4, ρ = 2700, L = 1.
+fn cantilever(n: usize, coupled: bool, k1: &str) -> String {
+    let mut s = String::from("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,6\n");
+    for i in 0..=n {
+        s += &format!("GRID,{},,{},0.,0.\n", i + 1, i as f64 / n as f64);
+    }
+    for i in 0..n {
+        s += &format!("CBAR,{},1,{},{},0.,0.,1.\n", i + 1, i + 1, i + 2);
+    }
+    s += &format!("PBAR,1,1,1.-4,1.-8,1.-8,2.-8\n,,,,,,,,\n,{k1},{k1}\nMAT1,1,7.+10,,.3,2700.\nSPC1,1,123456,1\n");
+    if coupled {
+        s += "PARAM,COUPMASS,1\n";
+    }
+    s
+}
+
+#[test]
+fn euler_bernoulli_cantilever() {
+    // ω_n = (β_n L)² √(EI / (m L⁴)), β_1 L = 1.875104, β_2 L = 4.694091 (Blevins, table 8-1).
+    let c = (7e10f64 * 1e-8 / (2700.0 * 1e-4)).sqrt() / (2.0 * std::f64::consts::PI);
+    let f = modes(&cantilever(20, true, ""));
+    let (f1, f2) = (1.875104f64.powi(2) * c, 4.694091f64.powi(2) * c);
+    // Both bending planes have the same frequencies.
+    assert!(
+        (f[0] / f1 - 1.0).abs() < 1e-4 && (f[1] / f1 - 1.0).abs() < 1e-4,
+        "{f:?} vs {f1}"
+    );
+    assert!(
+        (f[2] / f2 - 1.0).abs() < 1e-3 && (f[3] / f2 - 1.0).abs() < 1e-3,
+        "{f:?} vs {f2}"
+    );
+    // Lumped mass converges from below on the fundamental.
+    let fl = modes(&cantilever(40, false, ""));
+    assert!(
+        (fl[0] / f1 - 1.0).abs() < 2e-3 && fl[0] < f1,
+        "{} vs {f1}",
+        fl[0]
+    );
+}
+
+#[test]
+fn timoshenko_shear_lowers_a_stubby_beam() {
+    // With a shear factor K the shear flexibility adds 12EI/(KGAL²) to each segment: the frequency
+    // of a beam with a tiny K must fall well below the Euler–Bernoulli value.
+    let eb = modes(&cantilever(20, true, ""));
+    let tim = modes(&cantilever(20, true, "1.-4"));
+    assert!(tim[0] < 0.9 * eb[0], "{} vs {}", tim[0], eb[0]);
+}
+
+#[test]
+fn spring_mass_and_rigid_link() {
+    // A CONM2 of 2 kg on a grid tied by RBE2 to a grid held by a 800 N/m spring: ω² = k/m = 400.
+    let d = "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1,,0.,0.,0.,,12456\nGRID,2,,1.,0.,0.,,12456\n\
+             CELAS2,1,800.,1,3\nRBE2,2,1,3,2\nCONM2,3,2,,2.\n";
+    let f = modes(d);
+    assert_eq!(f.len(), 1, "{f:?}");
+    assert!(
+        (f[0] - 20.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-9,
+        "{f:?}"
+    );
+}
+
+#[test]
+fn unsupported_structure_is_refused_by_name() {
+    let d = read_str(
+        "t.bdf",
+        "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1,,0.,0.,0.\nCBUSH,1,2,1\n",
+        None,
+    );
+    let (model, _) = aeroflutter_model::build(&d);
+    let sub = &d.case.resolved_subcases()[0];
+    let e = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap_err();
+    assert!(
+        e[0].to_string()
+            .contains("CBUSH is not supported by the normal-modes solution yet"),
+        "{e:?}"
+    );
+}
