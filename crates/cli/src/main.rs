@@ -33,6 +33,14 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run the analysis the deck asks for. SOL 103 (normal modes): writes DIR/<deck>.f06 with the
+    /// real eigenvalue table, DIR/<deck>.json and DIR/<deck>_modes.vtu (mode shapes for ParaView).
+    Run {
+        deck: PathBuf,
+        /// Folder for the results (created if missing).
+        #[arg(long, default_value = ".")]
+        out: PathBuf,
+    },
     /// Read a deck and write it back (INCLUDEs merged) in one field format.
     Write {
         deck: PathBuf,
@@ -83,6 +91,7 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
                 ExitCode::from(1)
             })
         }
+        Command::Run { deck, out } => run_deck(&deck, &out),
         Command::Write {
             deck,
             format,
@@ -115,4 +124,106 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             })
         }
     }
+}
+
+fn run_deck(
+    path: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let deck = aeroflutter_bulk::read_file(path)?;
+    let (model, model_diags) = aeroflutter_model::build(&deck);
+    let errors: Vec<String> = deck
+        .errors()
+        .chain(model_diags.iter().filter(|d| d.is_error()))
+        .map(ToString::to_string)
+        .collect();
+    for w in deck
+        .warnings()
+        .chain(model_diags.iter().filter(|d| !d.is_error()))
+    {
+        eprintln!("{w}");
+    }
+    if !errors.is_empty() {
+        for e in &errors {
+            eprintln!("{e}");
+        }
+        eprintln!(
+            "aeroflutter: {} errors in the deck; nothing was run",
+            errors.len()
+        );
+        return Ok(ExitCode::from(1));
+    }
+    let model = model.expect("a deck without errors has a model");
+    let sol = deck.exec.sol.as_ref().and_then(|s| s.number);
+    if sol != Some(103) {
+        let what = deck
+            .exec
+            .sol
+            .as_ref()
+            .map_or("no SOL".to_string(), |s| format!("SOL {}", s.text));
+        eprintln!("aeroflutter: {what}: `run` supports SOL 103 (normal modes) so far; flutter (SOL 145) is not implemented yet");
+        return Ok(ExitCode::from(1));
+    }
+    let mut results = Vec::new();
+    for sub in deck.case.resolved_subcases() {
+        match aeroflutter_structure::normal_modes(&deck, &model, &sub.requests) {
+            Ok(m) => {
+                for w in &m.warnings {
+                    eprintln!("{w}");
+                }
+                results.push((sub, m));
+            }
+            Err(errs) => {
+                for e in &errs {
+                    eprintln!("{e}");
+                }
+                eprintln!("aeroflutter: subcase {}: normal modes failed", sub.id);
+                return Ok(ExitCode::from(1));
+            }
+        }
+    }
+    std::fs::create_dir_all(out)?;
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("deck");
+    let f06 = out.join(format!("{stem}.f06"));
+    let json = out.join(format!("{stem}.json"));
+    std::fs::write(&f06, aeroflutter_reports::f06_normal_modes(&deck, &results))?;
+    std::fs::write(
+        &json,
+        aeroflutter_reports::json_normal_modes(&deck, &results),
+    )?;
+    let mut summary = String::new();
+    for (sub, m) in &results {
+        let vtu = if results.len() == 1 {
+            out.join(format!("{stem}_modes.vtu"))
+        } else {
+            out.join(format!("{stem}_subcase{}_modes.vtu", sub.id))
+        };
+        std::fs::write(&vtu, aeroflutter_reports::vtu_modes(&deck, &model, m))?;
+        summary.push_str(&format!(
+            "subcase {}: {} modes ({}, {} free DOFs{}) -> {}\n",
+            sub.id,
+            m.modes.len(),
+            m.method,
+            m.n_free,
+            if m.autospc.is_empty() {
+                String::new()
+            } else {
+                format!(", {} removed by AUTOSPC", m.autospc.len())
+            },
+            vtu.display()
+        ));
+        for x in &m.modes {
+            summary.push_str(&format!(
+                "  mode {:>3}  {:>14.6} Hz\n",
+                x.number, x.frequency_hz
+            ));
+        }
+    }
+    summary.push_str(&format!(
+        "results: {} and {}\n",
+        f06.display(),
+        json.display()
+    ));
+    write_stdout(summary.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
 }

@@ -153,7 +153,8 @@ pub fn normal_modes(
         let mut shape = system.expand(&x);
         let gm_raw = quadratic(&m, &x);
         let scale = match req.norm.as_str() {
-            "MAX" => shape
+            // MAX: the largest component of the analysis set (the a-set), as Nastran does.
+            "MAX" => x
                 .iter()
                 .fold(0.0f64, |a, v| if v.abs() > a.abs() { *v } else { a }),
             "POINT" => req

@@ -9,6 +9,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
+mod modes;
+
 /// Card counts of each deck by an independent reader (tools/reference_counts.py).
 const REFERENCE_COUNTS: &str = include_str!("../data/bulk_counts.json");
 
@@ -150,6 +152,12 @@ fn main() -> ExitCode {
     } else {
         failures += 1;
         println!("\nFAIL: deck files not read by any validation case: {unread:?}");
+    }
+    let (p, f, pending) = modes::run(&root);
+    passes += p;
+    failures += f;
+    if pending > 0 {
+        println!("\n{pending} normal-modes cases pending: they need features not implemented yet (listed above)");
     }
     println!("\nvalidation: {passes} passed, {failures} failed");
     if failures == 0 {

@@ -1,0 +1,70 @@
+//! The command-line program on the example decks.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn aeroflutter(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_aeroflutter"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn check_reports_a_usable_deck_and_a_bad_one() {
+    let (code, out, _) = aeroflutter(&["check", "examples/goland/goland_flutter.bdf"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("solution: SOL 145 (SOL 145)") && out.contains("result: the deck is usable"),
+        "{out}"
+    );
+    let (code, out, _) = aeroflutter(&["check", "--json", "crates/bulk/tests/decks/bad.bdf"]);
+    assert_eq!(code, 1);
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["sol"]["number"], 103);
+    assert_eq!(j["cards"]["GRID"], 2);
+    assert_eq!(j["unsupported"]["FOOBAR"], 1);
+    assert!(j["errors"].as_array().unwrap().iter().any(|e| e["text"]
+        .as_str()
+        .unwrap()
+        .ends_with("CBAR 101, field 5 (GB): expected an integer, found '1.5'")));
+}
+
+#[test]
+fn run_writes_the_eigenvalue_table_json_and_vtu() {
+    let dir = std::env::temp_dir().join(format!("aeroflutter-cli-test-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = aeroflutter(&["run", "examples/goland/goland_modes.bdf", "--out", d]);
+    assert_eq!(code, 0, "{out}{err}");
+    let f06 = std::fs::read_to_string(dir.join("goland_modes.f06")).unwrap();
+    assert!(f06.contains("R E A L   E I G E N V A L U E S"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("goland_modes.json")).unwrap())
+            .unwrap();
+    let modes = json["subcases"][0]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 6);
+    // First bending of the Goland wing: 7.66 Hz for the continuous beam; this 10-element stick model is within 1%.
+    let f1 = modes[0]["frequency_hz"].as_f64().unwrap();
+    assert!((f1 - 7.66).abs() < 0.08, "{f1}");
+    assert!((modes[0]["generalized_mass"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    let vtu = std::fs::read_to_string(dir.join("goland_modes_modes.vtu")).unwrap();
+    assert!(vtu.contains("NumberOfPoints=\"11\"") && vtu.contains("Name=\"mode_6_"));
+    std::fs::remove_dir_all(&dir).ok();
+    // A flutter deck is refused clearly.
+    let (code, _, err) = aeroflutter(&["run", "examples/goland/goland_flutter.bdf", "--out", d]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("flutter (SOL 145) is not implemented yet"),
+        "{err}"
+    );
+}

@@ -1,0 +1,255 @@
+//! Results as the field expects them: Nastran-style F06 tables, JSON, and VTU meshes with mode shapes.
+
+use aeroflutter_bulk::{Deck, Subcase};
+use aeroflutter_model::Model;
+use aeroflutter_structure::NormalModes;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// A real in Fortran's `1PE` style with `d` decimals, e.g. `2.319998E+03`, `-1.421085E-13`, `0.0`.
+pub fn fortran_e(x: f64, d: usize) -> String {
+    if x == 0.0 {
+        return "0.0".to_string();
+    }
+    let s = format!("{x:.d$E}");
+    let (mant, exp) = s.split_once('E').expect("E format");
+    let e: i32 = exp.parse().expect("exponent");
+    let sign = if e < 0 { '-' } else { '+' };
+    format!("{mant}E{sign}{:02}", e.abs())
+}
+
+/// The page heading of an F06 block: title, subtitle, label and the subcase.
+fn heading(out: &mut String, sub: &Subcase) {
+    let r = &sub.requests;
+    let _ = writeln!(out, "1    {:<100}", r.title.as_deref().unwrap_or(""));
+    let _ = writeln!(out, "     {:<100}", r.subtitle.as_deref().unwrap_or(""));
+    let _ = writeln!(
+        out,
+        "0    {:<100}SUBCASE {}",
+        r.label.as_deref().unwrap_or(""),
+        sub.id
+    );
+}
+
+/// The `R E A L   E I G E N V A L U E S` table in Nastran's layout.
+pub fn f06_real_eigenvalues(out: &mut String, sub: &Subcase, modes: &NormalModes) {
+    heading(out, sub);
+    out.push_str("                                              R E A L   E I G E N V A L U E S\n");
+    out.push_str("   MODE    EXTRACTION      EIGENVALUE            RADIANS             CYCLES            GENERALIZED         GENERALIZED\n");
+    out.push_str("    NO.       ORDER                                                                       MASS              STIFFNESS\n");
+    for m in &modes.modes {
+        let _ = writeln!(
+            out,
+            "{:>9}{:>10}{:>20}{:>20}{:>20}{:>20}{:>20}",
+            m.number,
+            m.number,
+            fortran_e(m.eigenvalue, 6),
+            fortran_e(m.radians, 6),
+            fortran_e(m.frequency_hz, 6),
+            fortran_e(m.generalized_mass, 6),
+            fortran_e(m.generalized_stiffness, 6)
+        );
+    }
+}
+
+/// The F06 of a normal-modes run: the eigenvalue table of each subcase, with the AUTOSPC summary.
+pub fn f06_normal_modes(deck: &Deck, results: &[(Subcase, NormalModes)]) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "1    aeroflutter {} — normal modes of {}",
+        env!("CARGO_PKG_VERSION"),
+        deck.files[0]
+    );
+    for (sub, modes) in results {
+        if !modes.autospc.is_empty() {
+            heading(&mut out, sub);
+            let _ = writeln!(out, "0                                 G R I D   P O I N T   S I N G U L A R I T Y   T A B L E (AUTOSPC)");
+            let _ = writeln!(out, "              POINT    COMPONENT");
+            for (g, c) in &modes.autospc {
+                let _ = writeln!(out, "         {g:>10}    {c:>9}");
+            }
+        }
+        f06_real_eigenvalues(&mut out, sub, modes);
+    }
+    out
+}
+
+#[derive(Serialize)]
+struct JsonMode {
+    mode: usize,
+    eigenvalue: f64,
+    radians: f64,
+    frequency_hz: f64,
+    generalized_mass: f64,
+    generalized_stiffness: f64,
+}
+
+#[derive(Serialize)]
+struct JsonSubcase {
+    id: i64,
+    method: String,
+    normalization: String,
+    free_dofs: usize,
+    autospc: Vec<(i32, u8)>,
+    modes: Vec<JsonMode>,
+}
+
+#[derive(Serialize)]
+struct JsonRun {
+    deck: String,
+    sol: u32,
+    subcases: Vec<JsonSubcase>,
+}
+
+/// `{"subcases":[{"id":…, "modes":[{"mode":1,"eigenvalue":…,"frequency_hz":…,"generalized_mass":…}]}]}`
+pub fn json_normal_modes(deck: &Deck, results: &[(Subcase, NormalModes)]) -> String {
+    let run = JsonRun {
+        deck: deck.files[0].clone(),
+        sol: 103,
+        subcases: results
+            .iter()
+            .map(|(s, m)| JsonSubcase {
+                id: s.id,
+                method: m.method.clone(),
+                normalization: m.normalization.clone(),
+                free_dofs: m.n_free,
+                autospc: m.autospc.clone(),
+                modes: m
+                    .modes
+                    .iter()
+                    .map(|x| JsonMode {
+                        mode: x.number,
+                        eigenvalue: x.eigenvalue,
+                        radians: x.radians,
+                        frequency_hz: x.frequency_hz,
+                        generalized_mass: x.generalized_mass,
+                        generalized_stiffness: x.generalized_stiffness,
+                    })
+                    .collect(),
+            })
+            .collect(),
+    };
+    serde_json::to_string_pretty(&run).expect("serializable") + "\n"
+}
+
+/// The mesh (grids; bars, beams, rods, shells and rigid elements as cells) with every mode shape as
+/// point data (translations in the basic system), as a VTK unstructured grid in XML.
+pub fn vtu_modes(deck: &Deck, model: &Model, modes: &NormalModes) -> String {
+    let b = &deck.bulk;
+    let idx = |g: i32| model.grid_index(g);
+    let mut cells: Vec<(Vec<usize>, u8)> = Vec::new();
+    let line = |a: i32, c: i32, cells: &mut Vec<(Vec<usize>, u8)>| {
+        if let (Some(i), Some(j)) = (idx(a), idx(c)) {
+            cells.push((vec![i, j], 3));
+        }
+    };
+    for e in &b.cbars {
+        line(e.ga, e.gb, &mut cells);
+    }
+    for e in &b.cbeams {
+        line(e.ga, e.gb, &mut cells);
+    }
+    for e in &b.crods {
+        line(e.g1, e.g2, &mut cells);
+    }
+    for e in &b.conrods {
+        line(e.g1, e.g2, &mut cells);
+    }
+    for e in &b.rbe2s {
+        for m in e.gm.iter() {
+            line(e.gn, m, &mut cells);
+        }
+    }
+    for e in &b.rbars {
+        line(e.ga, e.gb, &mut cells);
+    }
+    for e in &b.cquad4s {
+        let g: Option<Vec<usize>> = [e.g1, e.g2, e.g3, e.g4].iter().map(|&g| idx(g)).collect();
+        if let Some(g) = g {
+            cells.push((g, 9));
+        }
+    }
+    for e in &b.ctria3s {
+        let g: Option<Vec<usize>> = [e.g1, e.g2, e.g3].iter().map(|&g| idx(g)).collect();
+        if let Some(g) = g {
+            cells.push((g, 5));
+        }
+    }
+    // Grids on no cell still show as vertices.
+    let mut used = vec![false; model.grids.len()];
+    for (c, _) in &cells {
+        for &i in c {
+            used[i] = true;
+        }
+    }
+    for (i, u) in used.iter().enumerate() {
+        if !u {
+            cells.push((vec![i], 1));
+        }
+    }
+    let mut s = String::new();
+    s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
+    let _ = writeln!(
+        s,
+        "<Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">",
+        model.grids.len(),
+        cells.len()
+    );
+    s.push_str("<PointData>\n<DataArray type=\"Int32\" Name=\"grid_id\" format=\"ascii\">\n");
+    for g in &model.grids {
+        let _ = write!(s, "{} ", g.id);
+    }
+    s.push_str("\n</DataArray>\n");
+    for m in &modes.modes {
+        let _ = writeln!(
+            s,
+            "<DataArray type=\"Float64\" Name=\"mode_{}_{:.4}Hz\" NumberOfComponents=\"3\" format=\"ascii\">",
+            m.number, m.frequency_hz
+        );
+        for (i, g) in model.grids.iter().enumerate() {
+            let u = &m.shape[i * 6..i * 6 + 3];
+            // u_basic = Cᵀ u_cd (rows of C: the CD axes in basic).
+            for k in 0..3 {
+                let v: f64 = (0..3).map(|r| g.cd_axes[r][k] * u[r]).sum();
+                let _ = write!(s, "{v:e} ");
+            }
+        }
+        s.push_str("\n</DataArray>\n");
+    }
+    s.push_str("</PointData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+    for g in &model.grids {
+        let _ = write!(s, "{:e} {:e} {:e} ", g.x[0], g.x[1], g.x[2]);
+    }
+    s.push_str("\n</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int32\" Name=\"connectivity\" format=\"ascii\">\n");
+    for (c, _) in &cells {
+        for i in c {
+            let _ = write!(s, "{i} ");
+        }
+    }
+    s.push_str("\n</DataArray>\n<DataArray type=\"Int32\" Name=\"offsets\" format=\"ascii\">\n");
+    let mut off = 0;
+    for (c, _) in &cells {
+        off += c.len();
+        let _ = write!(s, "{off} ");
+    }
+    s.push_str("\n</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
+    for (_, t) in &cells {
+        let _ = write!(s, "{t} ");
+    }
+    s.push_str("\n</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fortran_style_reals() {
+        assert_eq!(fortran_e(2319.998, 6), "2.319998E+03");
+        assert_eq!(fortran_e(-1.421085e-13, 6), "-1.421085E-13");
+        assert_eq!(fortran_e(1.0, 6), "1.000000E+00");
+        assert_eq!(fortran_e(0.0, 6), "0.0");
+    }
+}

@@ -1,0 +1,167 @@
+//! Normal modes of the shared decks against the real eigenvalue tables their Nastran runs printed.
+
+use std::path::Path;
+
+/// A deck and the output whose first `R E A L   E I G E N V A L U E S` table is the reference.
+pub struct Case {
+    pub deck: &'static str,
+    pub reference: &'static str,
+    /// Why the case cannot pass yet (a feature the modal solution lacks), if so.
+    pub pending: Option<&'static str>,
+}
+
+pub const CASES: &[Case] = &[
+    Case {
+        deck: "nastran/swept15_tnd1824/msc_pt145/pt145.bdf",
+        reference: "nastran/swept15_tnd1824/msc_pt145/pt145.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/swept15_tnd1824/nastran95/d10023a.inp",
+        reference: "nastran/swept15_tnd1824/nastran95/d10023a.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/goland_femap/golandsimple/goland.bdf",
+        reference: "nastran/goland_femap/golandsimple/goland.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/goland_femap/golandsimple/flutter.bdf",
+        reference: "nastran/goland_femap/golandsimple/flutter.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/goland_femap/folandwing/flutterail.bdf",
+        reference: "nastran/goland_femap/folandwing/flutterail.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/bah_plane_si/bah_plane.bdf",
+        reference: "nastran/bah_plane_si/bah_plane.DIGEST.txt",
+        pending: None,
+    },
+    Case {
+        deck: "nastran/two_mode_plate_0012/0012_flutter.bdf",
+        reference: "nastran/two_mode_plate_0012/0012_flutter.DIGEST.txt",
+        pending: Some("CQUAD4 shells"),
+    },
+    Case {
+        deck: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.dat",
+        reference: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.DIGEST.txt",
+        pending: Some("CQUAD4/CTRIA3 shells, RBE3, PBEAM offsets, sparse Lanczos"),
+    },
+];
+
+/// (eigenvalue, cycles, generalized mass) of each row of the first real eigenvalue table.
+pub fn reference_table(text: &str) -> Vec<(f64, f64, f64)> {
+    let mut rows = Vec::new();
+    let mut inside = false;
+    for line in text.lines() {
+        if line.contains("R E A L   E I G E N V A L U E S") {
+            if inside {
+                break;
+            }
+            inside = true;
+            continue;
+        }
+        if !inside {
+            continue;
+        }
+        let t: Vec<&str> = line.split_whitespace().collect();
+        if t.len() == 7 && t[0].parse::<u32>().is_ok() {
+            let v: Vec<f64> = t[2..].iter().filter_map(|x| x.parse().ok()).collect();
+            if v.len() == 5 {
+                rows.push((v[0], v[2], v[3]));
+            }
+        } else if !rows.is_empty() && !line.trim().is_empty() {
+            break;
+        }
+    }
+    rows
+}
+
+/// Runs every case; prints reference, ours and the difference. Returns (passed, failed, pending).
+pub fn run(root: &Path) -> (usize, usize, usize) {
+    let (mut pass, mut fail, mut pend) = (0, 0, 0);
+    println!("\nNormal modes against the Nastran outputs (first real eigenvalue table; target: every printed mode within 0.1%).");
+    for case in CASES {
+        let text = std::fs::read_to_string(root.join(case.reference)).unwrap_or_default();
+        let reference = reference_table(&text);
+        println!("\n{}  (reference {})", case.deck, case.reference);
+        let deck = match aeroflutter_bulk::read_file(root.join(case.deck)) {
+            Ok(d) => d,
+            Err(e) => {
+                println!("  FAIL: {e}");
+                fail += 1;
+                continue;
+            }
+        };
+        let (model, _) = aeroflutter_model::build(&deck);
+        let Some(model) = model else {
+            println!("  FAIL: the deck has errors");
+            fail += 1;
+            continue;
+        };
+        let sub = &deck.case.resolved_subcases()[0];
+        let modes = match aeroflutter_structure::normal_modes(&deck, &model, &sub.requests) {
+            Ok(m) => m,
+            Err(e) => {
+                let first = e.first().map(ToString::to_string).unwrap_or_default();
+                match case.pending {
+                    Some(why) => {
+                        println!("  PENDING ({why} not supported yet): {first}");
+                        pend += 1;
+                    }
+                    None => {
+                        println!("  FAIL: {first}");
+                        fail += 1;
+                    }
+                }
+                continue;
+            }
+        };
+        println!(
+            "  {:>4} {:>16} {:>16} {:>10} {:>14} {:>14}",
+            "mode", "reference Hz", "ours Hz", "diff %", "ref gen. mass", "ours"
+        );
+        let mut worst: f64 = 0.0;
+        let mut worst_gm: f64 = 0.0;
+        let n = reference.len().min(modes.modes.len());
+        for (i, (r, m)) in reference.iter().zip(&modes.modes).enumerate() {
+            let (rf, of) = (r.1, m.frequency_hz);
+            // Rigid-body modes: both near zero (below 1e-3 of the first elastic frequency or 1e-3 Hz).
+            let d = if rf.abs() < 1e-3 && of.abs() < 1e-3 {
+                0.0
+            } else {
+                100.0 * (of - rf) / rf
+            };
+            worst = worst.max(d.abs());
+            if r.2 != 0.0 {
+                // The generalized mass checks the normalization (MASS, MAX) and the mass matrix.
+                worst_gm = worst_gm.max((100.0 * (m.generalized_mass - r.2) / r.2).abs());
+            }
+            println!(
+                "  {:>4} {rf:>16.6} {of:>16.6} {d:>10.5} {:>14.6e} {:>14.6e}",
+                i + 1,
+                r.2,
+                m.generalized_mass
+            );
+        }
+        // Rows with a zero generalized mass are eigenvalues Nastran printed without computing the
+        // vectors (tridiagonal methods beyond ND); the modes with vectors must all be matched.
+        let with_vectors = reference.iter().filter(|r| r.2 != 0.0).count();
+        let ok = n >= with_vectors && n > 0 && worst <= 0.1 && worst_gm <= 0.1;
+        let what = format!(
+            "largest difference {worst:.5}% in frequency, {worst_gm:.5}% in generalized mass"
+        );
+        if ok {
+            pass += 1;
+            println!("  ok: {n} modes, {what}");
+        } else {
+            fail += 1;
+            println!("  FAIL: {n} of {with_vectors} modes compared, {what}");
+        }
+    }
+    (pass, fail, pend)
+}
