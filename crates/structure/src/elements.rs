@@ -222,12 +222,18 @@ pub fn beam_mass_local(m: f64, i_polar: f64, l: f64, coupled: bool) -> Dense {
     ms
 }
 
-/// The 12×12 transformation from the grids' CD components to the element's local DOFs:
-/// local = blockdiag(R, R) · (grid → offset point) for each end.
+/// The 12×12 transformation from the grids' CD components to a beam's local DOFs.
 pub fn beam_transform(frame: &[Vec3; 3], cd: [&[Vec3; 3]; 2], offsets: [Vec3; 2]) -> Dense {
-    let mut a = Dense::zeros(12);
-    for end in 0..2 {
-        let t = grid_to_point(cd[end], offsets[end]);
+    element_transform(frame, &cd, &offsets)
+}
+
+/// The 6n×6n transformation from the CD components of an element's n grids to its local DOFs:
+/// local = blockdiag(R, R) · (grid → offset point) for each node, R the element frame (rows).
+pub fn element_transform(frame: &[Vec3; 3], cd: &[&[Vec3; 3]], offsets: &[Vec3]) -> Dense {
+    let n = cd.len();
+    let mut a = Dense::zeros(6 * n);
+    for node in 0..n {
+        let t = grid_to_point(cd[node], offsets[node]);
         for blk in 0..2 {
             for i in 0..3 {
                 for j in 0..6 {
@@ -235,7 +241,7 @@ pub fn beam_transform(frame: &[Vec3; 3], cd: [&[Vec3; 3]; 2], offsets: [Vec3; 2]
                     for k in 0..3 {
                         v += frame[i][k] * t[blk * 3 + k][j];
                     }
-                    a.a[(end * 6 + blk * 3 + i) * 12 + end * 6 + j] = v;
+                    a.a[(node * 6 + blk * 3 + i) * 6 * n + node * 6 + j] = v;
                 }
             }
         }

@@ -81,7 +81,6 @@ fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
             out.push((name.to_string(), l));
         }
     };
-    first("CQUAD4", b.cquad4s.first().map(|e| e.loc));
     first("CTRIA3", b.ctria3s.first().map(|e| e.loc));
     first("RBE3", b.rbe3s.first().map(|e| e.loc));
     let mut seen = BTreeSet::new();
@@ -519,6 +518,96 @@ impl<'a> Builder<'a> {
         }
     }
 
+    fn shells(&mut self) {
+        let b = &self.deck.bulk;
+        for e in &b.cquad4s {
+            let label = format!("CQUAD4 {}", e.eid);
+            let Some(p) = b.pshells.iter().find(|p| p.pid == e.pid) else {
+                self.err(
+                    e.loc,
+                    label,
+                    format!(
+                        "property {} is a PCOMP, which the modal solution does not support yet",
+                        e.pid
+                    ),
+                );
+                continue;
+            };
+            let zoff = e.zoffs.or(p.z1.map(|_| 0.0)).unwrap_or(0.0);
+            if zoff != 0.0 || p.mid4.is_some_and(|m| m > 0) {
+                self.err(e.loc, label, "shell offsets (ZOFFS) and membrane-bending coupling (MID4) are not supported yet");
+                continue;
+            }
+            let Some(t0) = p.t else {
+                self.err(e.loc, label, format!("PSHELL {} has no thickness T", p.pid));
+                continue;
+            };
+            let corners = [e.t1, e.t2, e.t3, e.t4];
+            let t = if corners.iter().all(Option::is_none) || e.tflag != 0 {
+                t0
+            } else {
+                let ts: Vec<f64> = corners.iter().map(|c| c.unwrap_or(t0)).collect();
+                if ts.iter().any(|&x| (x - ts[0]).abs() > 1e-12 * ts[0].abs()) {
+                    self.err(
+                        e.loc,
+                        label,
+                        "corner thicknesses T1..T4 that differ are not supported yet",
+                    );
+                    continue;
+                }
+                ts[0]
+            };
+            let mat = |m: Option<i32>| -> Option<Result<(f64, f64, f64, f64), i32>> {
+                let m = m.filter(|&m| m > 0)?;
+                Some(match self.deck.bulk.mat1s.iter().find(|x| x.mid == m) {
+                    Some(x) => {
+                        let (e, g, nu) = x.moduli();
+                        Ok((e, g, nu, x.rho))
+                    }
+                    None => Err(m),
+                })
+            };
+            let (m1, m2, m3) = (mat(p.mid1), mat(p.mid2), mat(p.mid3));
+            if let Some(m) = [m1, m2, m3].iter().find_map(|x| match x {
+                Some(Err(m)) => Some(*m),
+                _ => None,
+            }) {
+                self.err(e.loc, label, format!("material {m} of PSHELL {} is not a MAT1; MAT2/MAT8 shells are not supported yet", p.pid));
+                continue;
+            }
+            let ok = |x: Option<Result<(f64, f64, f64, f64), i32>>| x.and_then(Result::ok);
+            let (m1, m2, m3) = (ok(m1), ok(m2), ok(m3));
+            let rho = m1.or(m2).map_or(0.0, |m| m.3);
+            let section = crate::quad4::ShellSection {
+                t,
+                membrane: m1.map(|m| (m.0, m.2)),
+                bending: m2.map(|m| (m.0, m.2, p.bmir)),
+                shear: m3.map(|m| m.1 * p.tst),
+                mass_per_area: rho * t + p.nsm,
+            };
+            let grids = [e.g1, e.g2, e.g3, e.g4];
+            let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
+                grids.iter().map(|&g| self.model.grid(g)).collect();
+            let Some(gs) = gs else { continue };
+            let Some((frame, xy)) = crate::quad4::quad_frame([gs[0].x, gs[1].x, gs[2].x, gs[3].x])
+            else {
+                self.err(e.loc, label, "the four grids do not span a quadrilateral");
+                continue;
+            };
+            let Some((kl, _)) = crate::quad4::quad4_stiffness(&xy, &section) else {
+                self.err(e.loc, label, "the quadrilateral is degenerate or not convex, or its grids are not in order around it");
+                continue;
+            };
+            let ml = crate::quad4::quad4_mass(&xy, section.mass_per_area, self.coupled);
+            let cds: Vec<&[[f64; 3]; 3]> = gs.iter().map(|g| &g.cd_axes).collect();
+            let a = crate::elements::element_transform(&frame, &cds, &[[0.0; 3]; 4]);
+            let k = kl.congruence(&a);
+            let m = ml.congruence(&a);
+            self.scatter(&grids, &k, false);
+            self.scatter(&grids, &m, true);
+        }
+    }
+
     fn concentrated_masses(&mut self) {
         let b = &self.deck.bulk;
         for e in &b.conm2s {
@@ -817,6 +906,7 @@ impl System {
         b.bars();
         b.rods();
         b.scalars();
+        b.shells();
         b.concentrated_masses();
         errors.append(&mut b.errors);
         let mut warnings = b.warnings;

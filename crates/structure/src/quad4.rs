@@ -1,0 +1,311 @@
+//! The CQUAD4 flat shell: bilinear membrane, MITC4 plate (Mindlin plate with the assumed transverse
+//! shear strains of Dvorkin & Bathe, 1984) and a drilling penalty tied to the membrane rotation.
+//! Local DOFs per node: u, v, w, θx, θy, θz in the element frame.
+
+use crate::elements::Dense;
+use aeroflutter_model::coord::{cross, dot, norm, sub, Vec3};
+
+/// Section of an isotropic PSHELL (MAT1 materials).
+#[derive(Debug, Clone, Copy)]
+pub struct ShellSection {
+    pub t: f64,
+    /// Membrane: E, ν of MID1 (None: no membrane stiffness).
+    pub membrane: Option<(f64, f64)>,
+    /// Bending: E, ν of MID2 and the factor 12I/T³ (None: no bending stiffness).
+    pub bending: Option<(f64, f64, f64)>,
+    /// Transverse shear: G of MID3 times TS/T (None with bending: thin plate, shear made stiff).
+    pub shear: Option<f64>,
+    /// Mass per unit area: ρt + NSM (before WTMASS).
+    pub mass_per_area: f64,
+}
+
+const NODES: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
+const GAUSS: f64 = 0.577_350_269_189_625_8; // 1/√3
+
+fn shape(xi: f64, eta: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+    let mut n = [0.0; 4];
+    let mut dxi = [0.0; 4];
+    let mut deta = [0.0; 4];
+    for (i, &(a, b)) in NODES.iter().enumerate() {
+        n[i] = 0.25 * (1.0 + a * xi) * (1.0 + b * eta);
+        dxi[i] = 0.25 * a * (1.0 + b * eta);
+        deta[i] = 0.25 * b * (1.0 + a * xi);
+    }
+    (n, dxi, deta)
+}
+
+/// The element frame and the nodes' coordinates in it: z is the normal (diagonal 1-3 × diagonal 2-4),
+/// x follows edge 1-2 projected on the mean plane, the origin is the centroid.
+pub fn quad_frame(x: [Vec3; 4]) -> Option<([Vec3; 3], [[f64; 2]; 4])> {
+    let n = cross(sub(x[2], x[0]), sub(x[3], x[1]));
+    let nn = norm(n);
+    if nn.is_nan() || nn == 0.0 {
+        return None;
+    }
+    let ez = [n[0] / nn, n[1] / nn, n[2] / nn];
+    let e12 = sub(x[1], x[0]);
+    let p = dot(e12, ez);
+    let xd = [e12[0] - p * ez[0], e12[1] - p * ez[1], e12[2] - p * ez[2]];
+    let nx = norm(xd);
+    if nx.is_nan() || nx == 0.0 {
+        return None;
+    }
+    let ex = [xd[0] / nx, xd[1] / nx, xd[2] / nx];
+    let ey = cross(ez, ex);
+    let c = [0, 1, 2].map(|k| 0.25 * (x[0][k] + x[1][k] + x[2][k] + x[3][k]));
+    let local = x.map(|xi| {
+        let d = sub(xi, c);
+        [dot(d, ex), dot(d, ey)]
+    });
+    Some(([ex, ey, ez], local))
+}
+
+/// Jacobian rows g_ξ, g_η and the shape functions at (ξ, η).
+fn jacobian(
+    xy: &[[f64; 2]; 4],
+    xi: f64,
+    eta: f64,
+) -> ([f64; 4], [f64; 4], [f64; 4], [[f64; 2]; 2]) {
+    let (n, dxi, deta) = shape(xi, eta);
+    let mut j = [[0.0; 2]; 2];
+    for i in 0..4 {
+        j[0][0] += dxi[i] * xy[i][0];
+        j[0][1] += dxi[i] * xy[i][1];
+        j[1][0] += deta[i] * xy[i][0];
+        j[1][1] += deta[i] * xy[i][1];
+    }
+    (n, dxi, deta, j)
+}
+
+/// Stiffness (24×24, local DOFs) of the shell and its area; None for a degenerate element.
+pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f64)> {
+    let mut k = Dense::zeros(24);
+    let mut area = 0.0;
+    let d = |node: usize, comp: usize| node * 6 + comp;
+    // The covariant shear strain e_ξ at the edge midpoints (0, ∓1) and e_η at (∓1, 0), each as a
+    // row over the 24 DOFs: e = w,ξ + β·g_ξ with β = (θy, −θx) (MITC4 tying points).
+    let tying = |xi: f64, eta: f64, along_xi: bool| -> [f64; 24] {
+        let (n, dxi, deta, j) = jacobian(xy, xi, eta);
+        let (dn, g) = if along_xi { (dxi, j[0]) } else { (deta, j[1]) };
+        let mut row = [0.0; 24];
+        for i in 0..4 {
+            row[d(i, 2)] += dn[i];
+            row[d(i, 4)] += n[i] * g[0]; // βx = θy
+            row[d(i, 3)] -= n[i] * g[1]; // βy = −θx
+        }
+        row
+    };
+    let (ea, ec) = (tying(0.0, -1.0, true), tying(0.0, 1.0, true));
+    let (eb, ed) = (tying(-1.0, 0.0, false), tying(1.0, 0.0, false));
+    let shear_g = match (s.shear, s.bending) {
+        (Some(g), _) => Some(g),
+        // Thin plate: a transverse shear stiffness far above bending (MITC4 does not lock).
+        (None, Some((e, nu, f))) => Some(1e4 * e * f / (2.0 * (1.0 + nu))),
+        (None, None) => None,
+    };
+    for &gx in &[-GAUSS, GAUSS] {
+        for &gy in &[-GAUSS, GAUSS] {
+            let (_, dxi, deta, j) = jacobian(xy, gx, gy);
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            if det.is_nan() || det <= 0.0 {
+                return None;
+            }
+            let inv = [
+                [j[1][1] / det, -j[0][1] / det],
+                [-j[1][0] / det, j[0][0] / det],
+            ];
+            // ∂N/∂x, ∂N/∂y = J⁻¹ (∂N/∂ξ, ∂N/∂η).
+            let mut nx = [0.0; 4];
+            let mut ny = [0.0; 4];
+            for i in 0..4 {
+                nx[i] = inv[0][0] * dxi[i] + inv[0][1] * deta[i];
+                ny[i] = inv[1][0] * dxi[i] + inv[1][1] * deta[i];
+            }
+            area += det;
+            let mut add = |b: &[[f64; 24]], dm: &[[f64; 3]; 3], n: usize, w: f64| {
+                for p in 0..24 {
+                    for q in 0..24 {
+                        let mut v = 0.0;
+                        for r in 0..n {
+                            for c in 0..n {
+                                v += b[r][p] * dm[r][c] * b[c][q];
+                            }
+                        }
+                        if v != 0.0 {
+                            k.add(p, q, v * w);
+                        }
+                    }
+                }
+            };
+            let plane = |e: f64, nu: f64, scale: f64| {
+                let c = scale * e / (1.0 - nu * nu);
+                [
+                    [c, c * nu, 0.0],
+                    [c * nu, c, 0.0],
+                    [0.0, 0.0, c * (1.0 - nu) / 2.0],
+                ]
+            };
+            if let Some((e, nu)) = s.membrane {
+                let mut b = [[0.0; 24]; 3];
+                for i in 0..4 {
+                    b[0][d(i, 0)] = nx[i];
+                    b[1][d(i, 1)] = ny[i];
+                    b[2][d(i, 0)] = ny[i];
+                    b[2][d(i, 1)] = nx[i];
+                }
+                add(&b, &plane(e, nu, s.t), 3, det);
+            }
+            if let Some((e, nu, f)) = s.bending {
+                // κ = (βx,x, βy,y, βx,y + βy,x), βx = θy, βy = −θx.
+                let mut b = [[0.0; 24]; 3];
+                for i in 0..4 {
+                    b[0][d(i, 4)] = nx[i];
+                    b[1][d(i, 3)] = -ny[i];
+                    b[2][d(i, 4)] = ny[i];
+                    b[2][d(i, 3)] = -nx[i];
+                }
+                add(&b, &plane(e, nu, f * s.t.powi(3) / 12.0), 3, det);
+            }
+            if let Some(g) = shear_g {
+                // Interpolated covariant strains, then γ = J⁻¹ e.
+                let mut e = [[0.0; 24]; 2];
+                for p in 0..24 {
+                    e[0][p] = 0.5 * (1.0 - gy) * ea[p] + 0.5 * (1.0 + gy) * ec[p];
+                    e[1][p] = 0.5 * (1.0 - gx) * eb[p] + 0.5 * (1.0 + gx) * ed[p];
+                }
+                let mut b = [[0.0; 24]; 3];
+                for p in 0..24 {
+                    b[0][p] = inv[0][0] * e[0][p] + inv[0][1] * e[1][p];
+                    b[1][p] = inv[1][0] * e[0][p] + inv[1][1] * e[1][p];
+                }
+                let gt = g * s.t;
+                add(
+                    &b,
+                    &[[gt, 0.0, 0.0], [0.0, gt, 0.0], [0.0, 0.0, 0.0]],
+                    2,
+                    det,
+                );
+            }
+        }
+    }
+    // Drilling: each node's θz tied to the membrane rotation ω = ½(v,x − u,y) at the centre with a
+    // small penalty, so that rigid rotations about the normal cost nothing.
+    if let Some((e, _)) = s.membrane.or(s.bending.map(|(e, nu, _)| (e, nu))) {
+        let (_, dxi, deta, j) = jacobian(xy, 0.0, 0.0);
+        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+        let inv = [
+            [j[1][1] / det, -j[0][1] / det],
+            [-j[1][0] / det, j[0][0] / det],
+        ];
+        let kd = 1e-6 * e * s.t * area;
+        for i in 0..4 {
+            let mut b = [0.0; 24];
+            b[d(i, 5)] = 1.0;
+            for m in 0..4 {
+                let nx = inv[0][0] * dxi[m] + inv[0][1] * deta[m];
+                let ny = inv[1][0] * dxi[m] + inv[1][1] * deta[m];
+                b[d(m, 1)] -= 0.5 * nx;
+                b[d(m, 0)] += 0.5 * ny;
+            }
+            for p in 0..24 {
+                for q in 0..24 {
+                    if b[p] != 0.0 && b[q] != 0.0 {
+                        k.add(p, q, kd * b[p] * b[q]);
+                    }
+                }
+            }
+        }
+    }
+    Some((k, area))
+}
+
+/// Mass (24×24, local DOFs): lumped (a quarter of the mass at each node) or coupled (the consistent
+/// ∫ m N_i N_j dA in each translation).
+pub fn quad4_mass(xy: &[[f64; 2]; 4], m_area: f64, coupled: bool) -> Dense {
+    let mut mm = Dense::zeros(24);
+    let mut area = 0.0;
+    let mut nn = [[0.0; 4]; 4];
+    for &gx in &[-GAUSS, GAUSS] {
+        for &gy in &[-GAUSS, GAUSS] {
+            let (n, _, _, j) = jacobian(xy, gx, gy);
+            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+            area += det;
+            for a in 0..4 {
+                for b in 0..4 {
+                    nn[a][b] += n[a] * n[b] * det;
+                }
+            }
+        }
+    }
+    for a in 0..4 {
+        for c in 0..3 {
+            if coupled {
+                for b in 0..4 {
+                    mm.add(a * 6 + c, b * 6 + c, m_area * nn[a][b]);
+                }
+            } else {
+                mm.add(a * 6 + c, a * 6 + c, 0.25 * m_area * area);
+            }
+        }
+    }
+    mm
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn section() -> ShellSection {
+        ShellSection {
+            t: 0.01,
+            membrane: Some((7e10, 0.3)),
+            bending: Some((7e10, 0.3, 1.0)),
+            shear: Some(0.833333 * 7e10 / 2.6),
+            mass_per_area: 27.0,
+        }
+    }
+
+    #[test]
+    fn rigid_body_motions_are_free() {
+        let xy = [[-0.5, -0.4], [0.6, -0.5], [0.4, 0.5], [-0.6, 0.3]];
+        let (k, area) = quad4_stiffness(&xy, &section()).unwrap();
+        assert!(area > 0.0);
+        let scale = k.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let motions: Vec<[f64; 24]> = (0..6)
+            .map(|m| {
+                let mut u = [0.0; 24];
+                for (i, p) in xy.iter().enumerate() {
+                    let (x, y) = (p[0], p[1]);
+                    let v = match m {
+                        0 => [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+                        1 => [0.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+                        2 => [0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+                        // rotation about x: w = y θx
+                        3 => [0.0, 0.0, y, 1.0, 0.0, 0.0],
+                        // rotation about y: w = −x θy
+                        4 => [0.0, 0.0, -x, 0.0, 1.0, 0.0],
+                        // rotation about z: u = −y, v = x
+                        _ => [-y, x, 0.0, 0.0, 0.0, 1.0],
+                    };
+                    u[i * 6..i * 6 + 6].copy_from_slice(&v);
+                }
+                u
+            })
+            .collect();
+        for (mi, u) in motions.iter().enumerate() {
+            let f: f64 = (0..24)
+                .map(|i| (0..24).map(|j| k.get(i, j) * u[j]).sum::<f64>().abs())
+                .sum();
+            assert!(
+                f < 1e-9 * scale,
+                "rigid motion {mi}: residual {f} (scale {scale})"
+            );
+        }
+        let m = quad4_mass(&xy, 27.0, true);
+        let total: f64 = (0..4)
+            .flat_map(|a| (0..4).map(move |b| (a, b)))
+            .map(|(a, b)| m.get(a * 6, b * 6))
+            .sum();
+        assert!((total - 27.0 * area).abs() < 1e-9);
+    }
+}

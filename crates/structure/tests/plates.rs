@@ -1,0 +1,107 @@
+//! Plate modes of CQUAD4 meshes against classical thin-plate solutions (Leissa, NASA SP-160).
+
+use aeroflutter_bulk::read_str;
+
+#[derive(Clone, Copy, PartialEq)]
+enum Edges {
+    /// w = 0 only.
+    SoftSupport,
+    /// w = 0 and the rotation about the edge's normal held (the Navier solution's "hard" support).
+    HardSupport,
+    Clamped,
+}
+
+/// A square plate a × a of n × n CQUAD4 (E = 7e10, ν = 0.3, ρ = 2700, t), with in-plane motion held.
+fn plate(n: usize, t: f64, edges: Edges, nd: usize) -> Vec<f64> {
+    let mut s = format!("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,{nd}\n");
+    let id = |i: usize, j: usize| i * (n + 1) + j + 1;
+    for i in 0..=n {
+        for j in 0..=n {
+            s += &format!(
+                "GRID,{},,{},{},0.,,126\n",
+                id(i, j),
+                i as f64 / n as f64,
+                j as f64 / n as f64
+            );
+        }
+    }
+    for i in 0..n {
+        for j in 0..n {
+            s += &format!(
+                "CQUAD4,{},1,{},{},{},{}\n",
+                i * n + j + 1,
+                id(i, j),
+                id(i + 1, j),
+                id(i + 1, j + 1),
+                id(i, j + 1)
+            );
+        }
+    }
+    s += &format!("PSHELL,1,1,{t},1,,1\nMAT1,1,7.+10,,.3,2700.\n");
+    for i in 0..=n {
+        for j in 0..=n {
+            let (x_edge, y_edge) = (i == 0 || i == n, j == 0 || j == n);
+            // On an edge x = const the hard support holds θx (βy = −θx), on y = const θy.
+            let c = match edges {
+                _ if !x_edge && !y_edge => continue,
+                Edges::Clamped => "345",
+                Edges::SoftSupport => "3",
+                Edges::HardSupport if x_edge && y_edge => "345",
+                Edges::HardSupport if x_edge => "34",
+                Edges::HardSupport => "35",
+            };
+            s += &format!("SPC1,1,{c},{}\n", id(i, j));
+        }
+    }
+    let d = read_str("plate.bdf", &s, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let (model, diags) = aeroflutter_model::build(&d);
+    assert!(model.is_some(), "{diags:?}");
+    let sub = &d.case.resolved_subcases()[0];
+    let m = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap();
+    m.modes.iter().map(|m| m.frequency_hz).collect()
+}
+
+/// √(D/(ρt)) / (2π) for the plate above.
+fn scale(t: f64) -> f64 {
+    let d = 7e10 * t * t * t / (12.0 * (1.0 - 0.09));
+    (d / (2700.0 * t)).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+#[test]
+fn simply_supported_square_plate() {
+    // ω_mn a² √(ρt/D) = π² (m² + n²): 2π² for (1,1), 5π² for (1,2) and (2,1).
+    let t = 0.005;
+    let f = plate(16, t, Edges::SoftSupport, 3);
+    let pi2 = std::f64::consts::PI.powi(2);
+    let (f11, f12) = (2.0 * pi2 * scale(t), 5.0 * pi2 * scale(t));
+    eprintln!("simply supported: {f:?} vs {f11}, {f12}");
+    assert!((f[0] / f11 - 1.0).abs() < 5e-3, "{f:?} vs {f11}");
+    assert!(
+        (f[1] / f12 - 1.0).abs() < 1.5e-2 && (f[2] / f12 - 1.0).abs() < 1.5e-2,
+        "{f:?} vs {f12}"
+    );
+}
+
+#[test]
+fn clamped_square_plate() {
+    // ω a² √(ρt/D) = 35.985 for the fundamental of the clamped square plate (Leissa, table 4.23).
+    let t = 0.005;
+    let f = plate(16, t, Edges::Clamped, 1);
+    let f1 = 35.985 * scale(t);
+    eprintln!("clamped: {f:?} vs {f1}");
+    assert!((f[0] / f1 - 1.0).abs() < 1e-2, "{f:?} vs {f1}");
+}
+
+#[test]
+fn moderately_thick_plate_is_softer_by_shear() {
+    // a/t = 10, hard simple supports: transverse shear (κ = 5/6) lowers the fundamental to
+    // ω a² √(ρt/D) = 19.06 against 2π² = 19.74 for a thin plate (Mindlin plate with rotary inertia,
+    // Hashemi & Arsanjani 2005); without rotary inertia, as here, it is a little higher.
+    let t = 0.1;
+    let f = plate(16, t, Edges::HardSupport, 1);
+    let thin = 2.0 * std::f64::consts::PI.powi(2) * scale(t);
+    let ratio = f[0] / thin;
+    eprintln!("thick: ratio {ratio}");
+    assert!(ratio > 0.9655 && ratio < 0.975, "{ratio}");
+}
