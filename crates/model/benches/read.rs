@@ -167,14 +167,20 @@ fn main() {
         return;
     }
     let script = workspace.join("bench/pynastran_read.py");
-    match std::process::Command::new("python3")
-        .arg(&script)
-        .args(&files_for_python)
-        .status()
-    {
-        Ok(s) if s.success() => {}
-        Ok(_) | Err(_) => {
-            println!("   SKIPPED: python3 with pyNastran not available (pip install pyNastran)")
+    // One Python process per file, so that each peak memory is that file's own.
+    for f in &files_for_python {
+        match std::process::Command::new("python3")
+            .arg(&script)
+            .arg(f)
+            .status()
+        {
+            Ok(s) if s.success() => {}
+            Ok(_) | Err(_) => {
+                println!(
+                    "   SKIPPED: python3 with pyNastran not available (pip install pyNastran)"
+                );
+                return;
+            }
         }
     }
 }
