@@ -13,7 +13,8 @@
 //! Supported so far: CBAR/PBAR, CBEAM/PBEAM (uniform), CROD/CONROD/PROD, CQUAD4/PSHELL with MAT1
 //! (MITC4 plate, bilinear membrane), CELAS1/CELAS2/PELAS,
 //! CMASS1/CMASS2/PMASS, CONM1, CONM2, RBE2, RBAR, SPC/SPC1/SPCADD, GRID PS, AUTOSPC, lumped and
-//! coupled mass (PARAM COUPMASS), PARAM WTMASS, and a dense eigensolver. Decks with other
+//! coupled mass (PARAM COUPMASS), PARAM WTMASS, a dense eigensolver for up to 3000 free DOFs and
+//! shift-invert Lanczos above that. Decks with other
 //! structural cards (CTRIA3, RBE3, PCOMP, …) are refused with a message that names the card.
 
 // Matrix code reads best with the indices of the formulas it implements.
@@ -21,6 +22,7 @@
 
 pub mod eigen;
 pub mod elements;
+pub mod lanczos;
 pub mod quad4;
 pub mod system;
 
@@ -104,11 +106,22 @@ fn request(deck: &Deck, sid: i32) -> Option<Request> {
     })
 }
 
-/// xᵀ A x for a dense symmetric A.
-fn quadratic(a: &elements::Dense, x: &[f64]) -> f64 {
-    (0..a.n)
-        .map(|i| x[i] * (0..a.n).map(|j| a.get(i, j) * x[j]).sum::<f64>())
-        .sum()
+/// The a-set mass matrix, dense or sparse, for generalized masses.
+enum MassMatrix {
+    Dense(elements::Dense),
+    Sparse(lanczos::Sparse),
+}
+
+impl MassMatrix {
+    /// xᵀ M x.
+    fn quadratic(&self, x: &[f64]) -> f64 {
+        match self {
+            MassMatrix::Dense(a) => (0..a.n)
+                .map(|i| x[i] * (0..a.n).map(|j| a.get(i, j) * x[j]).sum::<f64>())
+                .sum(),
+            MassMatrix::Sparse(s) => s.entries.iter().map(|&(i, j, v)| x[i] * v * x[j]).sum(),
+        }
+    }
 }
 
 /// Computes the normal modes of the structure with the constraints and METHOD of a subcase.
@@ -129,16 +142,41 @@ pub fn normal_modes(
         return Err(fail(format!("METHOD = {sid}: no EIGRL or EIGR {sid}")));
     };
     let system = System::build(deck, model, requests)?;
-    let (k, m) = system.reduced();
-    let (vals, vecs) =
-        eigen::solve_dense(&k, &m).map_err(|e| fail(format!("{}: {e}", req.label)))?;
+    let (vals, vecs, m_a, k_max) = if system.n_a <= eigen::DENSE_LIMIT {
+        let (k, m) = system.reduced();
+        let (vals, vecs) =
+            eigen::solve_dense(&k, &m).map_err(|e| fail(format!("{}: {e}", req.label)))?;
+        let k_max = k.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        (vals, vecs, MassMatrix::Dense(m), k_max)
+    } else {
+        let Some(nd) = req.nd else {
+            return Err(fail(format!(
+                "{}: a model of {} free DOFs needs the sparse solver, which needs ND (a frequency range alone needs the Sturm count, not implemented yet)",
+                req.label, system.n_a
+            )));
+        };
+        let (k, m) = system.reduced_sparse();
+        let tr = |s: &lanczos::Sparse| {
+            s.entries
+                .iter()
+                .filter(|e| e.0 == e.1)
+                .map(|e| e.2.abs())
+                .sum::<f64>()
+        };
+        let (tk, tm) = (tr(&k), tr(&m));
+        let sigma = -1e-4 * if tm > 0.0 { tk / tm } else { 1.0 };
+        let (vals, vecs) =
+            lanczos::lowest(&k, &m, nd, sigma).map_err(|e| fail(format!("{}: {e}", req.label)))?;
+        let k_max = k.entries.iter().fold(0.0f64, |a, e| a.max(e.2.abs()));
+        (vals, vecs, MassMatrix::Sparse(m), k_max)
+    };
     let two_pi = 2.0 * std::f64::consts::PI;
     let hz = |l: f64| l.max(0.0).sqrt() / two_pi;
     let mut modes = Vec::new();
     for (lambda, x) in vals.into_iter().zip(vecs) {
         let f = hz(lambda);
         // A rigid-body root may come out slightly negative: it is kept whatever the lower bound.
-        let rigid = lambda.abs() <= 1e-8 * k.a.iter().fold(0.0f64, |a, v| a.max(v.abs())).max(1.0);
+        let rigid = lambda.abs() <= 1e-8 * k_max.max(1.0);
         if let Some(lo) = req.f_range.0 {
             if f < lo && !(rigid && lo <= 0.0) {
                 continue;
@@ -153,7 +191,7 @@ pub fn normal_modes(
             break;
         }
         let mut shape = system.expand(&x);
-        let gm_raw = quadratic(&m, &x);
+        let gm_raw = m_a.quadratic(&x);
         let scale = match req.norm.as_str() {
             // MAX: the largest component of the analysis set (the a-set), as Nastran does.
             "MAX" => x

@@ -1022,6 +1022,30 @@ impl System {
         (self.reduce(&self.k_gg), self.reduce(&self.m_gg))
     }
 
+    /// K and M reduced to the a-set, sparse (both triangles, duplicates to be summed).
+    pub fn reduced_sparse(&self) -> (crate::lanczos::Sparse, crate::lanczos::Sparse) {
+        (
+            self.reduce_sparse(&self.k_gg),
+            self.reduce_sparse(&self.m_gg),
+        )
+    }
+
+    fn reduce_sparse(&self, t: &Triplets) -> crate::lanczos::Sparse {
+        let rows: Vec<Vec<(usize, f64)>> = (0..self.classes.len()).map(|d| self.rows(d)).collect();
+        let mut entries = Vec::with_capacity(t.entries.len());
+        for &(i, j, v) in &t.entries {
+            for &(a, ca) in &rows[i] {
+                for &(bb, cb) in &rows[j] {
+                    entries.push((a, bb, ca * cb * v));
+                }
+            }
+        }
+        crate::lanczos::Sparse {
+            n: self.n_a,
+            entries,
+        }
+    }
+
     fn rows(&self, d: usize) -> Vec<(usize, f64)> {
         match &self.classes[d] {
             Class::Free(a) => vec![(*a, 1.0)],

@@ -13,6 +13,10 @@ enum Edges {
 
 /// A square plate a × a of n × n CQUAD4 (E = 7e10, ν = 0.3, ρ = 2700, t), with in-plane motion held.
 fn plate(n: usize, t: f64, edges: Edges, nd: usize) -> Vec<f64> {
+    solve(&plate_deck(n, t, edges, nd))
+}
+
+fn plate_deck(n: usize, t: f64, edges: Edges, nd: usize) -> String {
     let mut s = format!("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,{nd}\n");
     let id = |i: usize, j: usize| i * (n + 1) + j + 1;
     for i in 0..=n {
@@ -53,7 +57,11 @@ fn plate(n: usize, t: f64, edges: Edges, nd: usize) -> Vec<f64> {
             s += &format!("SPC1,1,{c},{}\n", id(i, j));
         }
     }
-    let d = read_str("plate.bdf", &s, None);
+    s
+}
+
+fn solve(s: &str) -> Vec<f64> {
+    let d = read_str("plate.bdf", s, None);
     assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
     let (model, diags) = aeroflutter_model::build(&d);
     assert!(model.is_some(), "{diags:?}");
@@ -104,4 +112,34 @@ fn moderately_thick_plate_is_softer_by_shear() {
     let ratio = f[0] / thin;
     eprintln!("thick: ratio {ratio}");
     assert!(ratio > 0.9655 && ratio < 0.975, "{ratio}");
+}
+
+#[test]
+fn sparse_lanczos_agrees_with_the_dense_solver() {
+    use aeroflutter_structure::{eigen, lanczos, System};
+    let deck = read_str("plate.bdf", &plate_deck(12, 0.005, Edges::Clamped, 8), None);
+    let (model, _) = aeroflutter_model::build(&deck);
+    let model = model.unwrap();
+    let sub = &deck.case.resolved_subcases()[0];
+    let system = System::build(&deck, &model, &sub.requests).unwrap();
+    let (kd, md) = system.reduced();
+    let (dense, _) = eigen::solve_dense(&kd, &md).unwrap();
+    let (ks, ms) = system.reduced_sparse();
+    let (sparse, vecs) = lanczos::lowest(&ks, &ms, 8, -1.0).unwrap();
+    assert_eq!(sparse.len(), 8);
+    for i in 0..8 {
+        assert!(
+            (sparse[i] / dense[i] - 1.0).abs() < 1e-9,
+            "mode {i}: {} vs {}",
+            sparse[i],
+            dense[i]
+        );
+        // M-orthonormal vectors.
+        let gm: f64 = ms
+            .entries
+            .iter()
+            .map(|&(r, c, v)| vecs[i][r] * v * vecs[i][c])
+            .sum();
+        assert!((gm - 1.0).abs() < 1e-9, "{gm}");
+    }
 }

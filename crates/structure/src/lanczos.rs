@@ -1,0 +1,154 @@
+//! Shift-invert Lanczos for K φ = λ M φ on sparse matrices (Ericsson & Ruhe, 1980): with σ < 0 and
+//! K − σM = L Lᵀ (sparse Cholesky, faer), the Lanczos recurrence on OP = (K − σM)⁻¹ M in the
+//! M-inner product, with full reorthogonalization (twice, classical Gram–Schmidt), gives Ritz values
+//! θ of OP and λ = σ + 1/θ. Iteration goes on until the lowest `nd` roots have converged
+//! (residual |β_m s_mi| ≤ tol·|θ_i|) or the Krylov space is exhausted.
+
+use crate::eigen::EigenError;
+use faer::prelude::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+/// A symmetric sparse matrix as (row, col, value) with both triangles; duplicates are summed.
+pub struct Sparse {
+    pub n: usize,
+    pub entries: Vec<(usize, usize, f64)>,
+}
+
+impl Sparse {
+    fn mul(&self, x: &[f64], y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for &(i, j, v) in &self.entries {
+            y[i] += v * x[j];
+        }
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The lowest `nd` eigenpairs (λ ascending, vectors M-normalized), or every one if the space is smaller.
+pub fn lowest(
+    k: &Sparse,
+    m: &Sparse,
+    nd: usize,
+    sigma: f64,
+) -> Result<(Vec<f64>, Vec<Vec<f64>>), EigenError> {
+    let n = k.n;
+    if n == 0 {
+        return Err(EigenError::Empty);
+    }
+    let trip: Vec<Triplet<usize, usize, f64>> = k
+        .entries
+        .iter()
+        .map(|&(i, j, v)| Triplet::new(i, j, v))
+        .chain(
+            m.entries
+                .iter()
+                .map(|&(i, j, v)| Triplet::new(i, j, -sigma * v)),
+        )
+        .collect();
+    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
+        .map_err(|_| EigenError::NotConverged)?;
+    let llt = a
+        .sp_cholesky(Side::Lower)
+        .map_err(|_| EigenError::NotPositiveDefinite(sigma))?;
+    let op = |x: &[f64], mx: &mut Vec<f64>| -> Vec<f64> {
+        m.mul(x, mx);
+        let rhs = Mat::<f64>::from_fn(n, 1, |i, _| mx[i]);
+        let sol = llt.solve(&rhs);
+        (0..n).map(|i| sol[(i, 0)]).collect()
+    };
+    let mut mx = vec![0.0; n];
+    // Start in the range of OP (free of massless directions): q = OP r, r deterministic pseudo-random.
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let r: Vec<f64> = (0..n)
+        .map(|_| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+        .collect();
+    let mut q = op(&r, &mut mx);
+    let mut mq = vec![0.0; n];
+    m.mul(&q, &mut mq);
+    let b0 = dot(&q, &mq).sqrt();
+    if b0 == 0.0 || b0.is_nan() {
+        return Err(EigenError::NotConverged);
+    }
+    q.iter_mut().for_each(|v| *v /= b0);
+    mq.iter_mut().for_each(|v| *v /= b0);
+    let mut qs: Vec<Vec<f64>> = vec![q];
+    let mut mqs: Vec<Vec<f64>> = vec![mq];
+    let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    let max_steps = n.min(20 * nd + 200);
+    let tol = 1e-10;
+    let mut check_at = (2 * nd + 10).min(max_steps);
+    loop {
+        let j = qs.len() - 1;
+        let mut w = op(&qs[j], &mut mx);
+        // Full reorthogonalization in the M-inner product, twice (the first pass gives α_j).
+        let a_j = dot(&w, &mqs[j]);
+        for _ in 0..2 {
+            for (qi, mqi) in qs.iter().zip(&mqs) {
+                let c = dot(&w, mqi);
+                w.iter_mut().zip(qi).for_each(|(wv, qv)| *wv -= c * qv);
+            }
+        }
+        alpha.push(a_j);
+        let mut mw = vec![0.0; n];
+        m.mul(&w, &mut mw);
+        let b = dot(&w, &mw).max(0.0).sqrt();
+        let steps = alpha.len();
+        let exhausted = b <= 1e-13 * a_j.abs().max(1e-300) || steps >= max_steps;
+        if steps >= check_at || exhausted {
+            // Ritz values of the tridiagonal T_j.
+            let t = Mat::<f64>::from_fn(steps, steps, |r, c| {
+                if r == c {
+                    alpha[r]
+                } else if r + 1 == c || c + 1 == r {
+                    beta[r.min(c)]
+                } else {
+                    0.0
+                }
+            });
+            let eig = t
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|_| EigenError::NotConverged)?;
+            let theta = eig.S().column_vector();
+            let s = eig.U();
+            // Largest θ are the lowest λ.
+            let mut order: Vec<usize> = (0..steps).filter(|&i| theta[i] > 0.0).collect();
+            order.sort_by(|&x, &y| theta[y].total_cmp(&theta[x]));
+            let want = nd.min(order.len());
+            let converged = order[..want]
+                .iter()
+                .all(|&i| (b * s[(steps - 1, i)]).abs() <= tol * theta[i].abs());
+            if converged || exhausted {
+                if !converged && steps < n {
+                    return Err(EigenError::NotConverged);
+                }
+                let mut vals = Vec::with_capacity(want);
+                let mut vecs = Vec::with_capacity(want);
+                for &i in &order[..want] {
+                    vals.push(sigma + 1.0 / theta[i]);
+                    let mut x = vec![0.0; n];
+                    for (r, qr) in qs.iter().enumerate() {
+                        let c = s[(r, i)];
+                        x.iter_mut().zip(qr).for_each(|(xv, qv)| *xv += c * qv);
+                    }
+                    vecs.push(x);
+                }
+                return Ok((vals, vecs));
+            }
+            check_at = (steps + nd.max(10)).min(max_steps);
+        }
+        beta.push(b);
+        w.iter_mut().for_each(|v| *v /= b);
+        mw.iter_mut().for_each(|v| *v /= b);
+        qs.push(w);
+        mqs.push(mw);
+    }
+}
