@@ -12,10 +12,10 @@
 //!
 //! Supported so far: CBAR/PBAR, CBEAM/PBEAM (uniform), CROD/CONROD/PROD, CQUAD4/PSHELL with MAT1
 //! (MITC4 plate, bilinear membrane), CELAS1/CELAS2/PELAS,
-//! CMASS1/CMASS2/PMASS, CONM1, CONM2, RBE2, RBAR, SPC/SPC1/SPCADD, GRID PS, AUTOSPC, lumped and
+//! CMASS1/CMASS2/PMASS, CONM1, CONM2, RBE2, RBAR, RBE3 (least-squares weighted), SPC/SPC1/SPCADD, GRID PS, AUTOSPC, lumped and
 //! coupled mass (PARAM COUPMASS), PARAM WTMASS, a dense eigensolver for up to 3000 free DOFs and
 //! shift-invert Lanczos above that. Decks with other
-//! structural cards (CTRIA3, RBE3, PCOMP, …) are refused with a message that names the card.
+//! structural cards (CTRIA3, PCOMP, …) are refused with a message that names the card.
 
 // Matrix code reads best with the indices of the formulas it implements.
 #![allow(clippy::needless_range_loop)]

@@ -34,6 +34,19 @@ struct Rod {
     nsm: f64,
 }
 
+/// A shell element's connection and property data (CQUAD4; the place for CTRIA3 once it has its own
+/// formulation: the MITC4 quadrilateral collapsed to a triangle locks, 13% stiff on a thin plate).
+struct ShellElem {
+    name: &'static str,
+    eid: i32,
+    pid: i32,
+    loc: Loc,
+    g: [i32; 4],
+    zoffs: Option<f64>,
+    tflag: i32,
+    corners: Vec<Option<f64>>,
+}
+
 /// Sparse symmetric matrix as triplets (both triangles stored).
 #[derive(Debug, Default, Clone)]
 pub struct Triplets {
@@ -76,13 +89,9 @@ pub struct System {
 fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
     let b = &deck.bulk;
     let mut out = Vec::new();
-    let mut first = |name: &str, loc: Option<Loc>| {
-        if let Some(l) = loc {
-            out.push((name.to_string(), l));
-        }
-    };
-    first("CTRIA3", b.ctria3s.first().map(|e| e.loc));
-    first("RBE3", b.rbe3s.first().map(|e| e.loc));
+    if let Some(e) = b.ctria3s.first() {
+        out.push(("CTRIA3".to_string(), e.loc));
+    }
     let mut seen = BTreeSet::new();
     for e in &b.unsupported {
         let n = e.card.name.as_str();
@@ -520,8 +529,19 @@ impl<'a> Builder<'a> {
 
     fn shells(&mut self) {
         let b = &self.deck.bulk;
-        for e in &b.cquad4s {
-            let label = format!("CQUAD4 {}", e.eid);
+        let quads = b.cquad4s.iter().map(|e| ShellElem {
+            name: "CQUAD4",
+            eid: e.eid,
+            pid: e.pid,
+            loc: e.loc,
+            g: [e.g1, e.g2, e.g3, e.g4],
+            zoffs: e.zoffs,
+            tflag: e.tflag,
+            corners: vec![e.t1, e.t2, e.t3, e.t4],
+        });
+        let elems: Vec<ShellElem> = quads.collect();
+        for e in &elems {
+            let label = format!("{} {}", e.name, e.eid);
             let Some(p) = b.pshells.iter().find(|p| p.pid == e.pid) else {
                 self.err(
                     e.loc,
@@ -542,7 +562,7 @@ impl<'a> Builder<'a> {
                 self.err(e.loc, label, format!("PSHELL {} has no thickness T", p.pid));
                 continue;
             };
-            let corners = [e.t1, e.t2, e.t3, e.t4];
+            let corners = &e.corners;
             let t = if corners.iter().all(Option::is_none) || e.tflag != 0 {
                 t0
             } else {
@@ -585,7 +605,7 @@ impl<'a> Builder<'a> {
                 shear: m3.map(|m| m.1 * p.tst),
                 mass_per_area: rho * t + p.nsm,
             };
-            let grids = [e.g1, e.g2, e.g3, e.g4];
+            let grids = e.g;
             let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
                 grids.iter().map(|&g| self.model.grid(g)).collect();
             let Some(gs) = gs else { continue };
@@ -774,44 +794,11 @@ fn rigid_equations(deck: &Deck, model: &Model, errors: &mut Vec<Diagnostic>) -> 
             ));
             continue;
         }
-        // Solve P_I X = I for X = P_I⁻¹ (6×6, Gaussian elimination with partial pivoting).
-        let mut a: Vec<[f64; 12]> = ind
-            .iter()
-            .enumerate()
-            .map(|(i, (r, _))| {
-                let mut row = [0.0; 12];
-                row[..6].copy_from_slice(r);
-                row[6 + i] = 1.0;
-                row
-            })
-            .collect();
-        let mut singular = false;
-        for col in 0..6 {
-            let piv = (col..6)
-                .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
-                .expect("rows");
-            if a[piv][col].abs() < 1e-12 {
-                singular = true;
-                break;
-            }
-            a.swap(col, piv);
-            let d = a[col][col];
-            for v in a[col].iter_mut() {
-                *v /= d;
-            }
-            for r in 0..6 {
-                if r != col {
-                    let f = a[r][col];
-                    if f != 0.0 {
-                        let pivot_row = a[col];
-                        for (v, pv) in a[r].iter_mut().zip(pivot_row) {
-                            *v -= f * pv;
-                        }
-                    }
-                }
-            }
+        let mut p_i = [[0.0; 6]; 6];
+        for (r, (row, _)) in ind.iter().enumerate() {
+            p_i[r] = *row;
         }
-        if singular {
+        let Some(inv) = invert6(p_i) else {
             let f = deck.file(e.loc).to_string();
             errors.push(Diagnostic::error(
                 &f,
@@ -820,8 +807,7 @@ fn rigid_equations(deck: &Deck, model: &Model, errors: &mut Vec<Diagnostic>) -> 
                 "the independent components CNA/CNB do not fix the rigid motion of the bar",
             ));
             continue;
-        }
-        let inv: Vec<[f64; 6]> = a.iter().map(|r| r[6..].try_into().expect("6")).collect();
+        };
         for (prow, d) in rows(cma, &pa, e.ga).into_iter().chain(rows(cmb, &pb, e.gb)) {
             // u_d = prow · q = prow · P_I⁻¹ u_I
             let mut row = Vec::new();
@@ -839,7 +825,127 @@ fn rigid_equations(deck: &Deck, model: &Model, errors: &mut Vec<Diagnostic>) -> 
             });
         }
     }
+    for e in &b.rbe3s {
+        let label = format!("RBE3 {}", e.eid);
+        let Some(gr) = model.grid(e.refgrid) else {
+            continue;
+        };
+        if !e.um.is_empty() {
+            let f = deck.file(e.loc).to_string();
+            errors.push(Diagnostic::error(
+                &f,
+                e.loc.line,
+                label,
+                "UM (other dependent DOFs) is not supported yet",
+            ));
+            continue;
+        }
+        let x_ref = gr.x;
+        // Least-squares rigid motion q of the reference point from the weighted independent motions:
+        // q = (Σ w PᵀP)⁻¹ Σ w Pᵀ u, rotational weights scaled by Lc², Lc the mean distance of the
+        // independent grids from the reference grid (MSC Nastran's RBE3 weighting).
+        let grids: Vec<(i32, f64, Dofs)> = e
+            .groups
+            .iter()
+            .flat_map(|g| g.grids.iter().map(move |&id| (id, g.wt, g.c)))
+            .collect();
+        let dists: Vec<f64> = grids
+            .iter()
+            .filter_map(|(id, _, _)| model.grid(*id))
+            .map(|g| aeroflutter_model::coord::norm(sub(g.x, x_ref)))
+            .collect();
+        let lc = if dists.is_empty() {
+            0.0
+        } else {
+            dists.iter().sum::<f64>() / dists.len() as f64
+        };
+        let mut a = [[0.0; 6]; 6];
+        let mut terms: Vec<([f64; 6], f64, usize)> = Vec::new();
+        for &(id, wt, c) in &grids {
+            let Some(p) = rows_at(id, x_ref) else {
+                continue;
+            };
+            for comp in c.components().filter(|&c| c > 0) {
+                let r = usize::from(comp) - 1;
+                let w = if r >= 3 { wt * lc * lc } else { wt };
+                let Some(d) = dof(id, r) else { continue };
+                for i in 0..6 {
+                    for j in 0..6 {
+                        a[i][j] += w * p[r][i] * p[r][j];
+                    }
+                }
+                terms.push((p[r], w, d));
+            }
+        }
+        let Some(inv) = invert6(a) else {
+            let f = deck.file(e.loc).to_string();
+            errors.push(Diagnostic::error(&f, e.loc.line, label, "the independent grids and components do not determine the reference grid's motion (too few, or in a line)"));
+            continue;
+        };
+        let Some(p_ref) = rows_at(e.refgrid, x_ref) else {
+            continue;
+        };
+        for comp in e.refc.components().filter(|&c| c > 0) {
+            let r = usize::from(comp) - 1;
+            // u_ref[r] = P_ref[r] · A⁻¹ · Σ w Pᵀ u
+            let pa: Vec<f64> = (0..6)
+                .map(|j| (0..6).map(|k| p_ref[r][k] * inv[k][j]).sum())
+                .collect();
+            let mut acc: BTreeMap<usize, f64> = BTreeMap::new();
+            for (prow, w, d) in &terms {
+                let v: f64 = (0..6).map(|j| pa[j] * prow[j]).sum::<f64>() * w;
+                *acc.entry(*d).or_insert(0.0) += v;
+            }
+            let row: Combination = acc.into_iter().filter(|(_, v)| v.abs() > 1e-14).collect();
+            if let Some(d) = dof(e.refgrid, r) {
+                eqs.push(Equation {
+                    dof: d,
+                    row,
+                    card: label.clone(),
+                    loc: e.loc,
+                });
+            }
+        }
+    }
     eqs
+}
+
+/// The inverse of a 6×6 matrix by Gauss–Jordan elimination with partial pivoting; None if singular.
+fn invert6(m: [[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
+    let scale = m.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    if scale == 0.0 {
+        return None;
+    }
+    let mut a = [[0.0; 12]; 6];
+    for i in 0..6 {
+        a[i][..6].copy_from_slice(&m[i]);
+        a[i][6 + i] = 1.0;
+    }
+    for col in 0..6 {
+        let piv = (col..6).max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))?;
+        if a[piv][col].abs() <= 1e-12 * scale {
+            return None;
+        }
+        a.swap(col, piv);
+        let d = a[col][col];
+        for v in a[col].iter_mut() {
+            *v /= d;
+        }
+        for r in 0..6 {
+            if r != col && a[r][col] != 0.0 {
+                let f = a[r][col];
+                let pivot_row = a[col];
+                for (v, pv) in a[r].iter_mut().zip(pivot_row) {
+                    *v -= f * pv;
+                }
+            }
+        }
+    }
+    let mut inv = [[0.0; 6]; 6];
+    for i in 0..6 {
+        inv[i].copy_from_slice(&a[i][6..]);
+    }
+    Some(inv)
 }
 
 /// The SPC set of a subcase: SPC and SPC1 cards of the set, or of the sets an SPCADD lists.

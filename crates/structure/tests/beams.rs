@@ -90,3 +90,24 @@ fn unsupported_structure_is_refused_by_name() {
         "{e:?}"
     );
 }
+
+#[test]
+fn rbe3_averages_the_independent_motions() {
+    // A mass (m = 2, I22 = 3) on a reference grid at the centre of four corners held by springs k = 100
+    // in z; RBE3 makes the centre follow the least-squares rigid motion of the corners:
+    // plunge ω² = 4k/m = 200, pitch about y ω² = k Σx²/I22 = 400/3.
+    let d = "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,4\n\
+             GRID,1,,1.,1.,0.,,12456\nGRID,2,,-1.,1.,0.,,12456\nGRID,3,,-1.,-1.,0.,,12456\nGRID,4,,1.,-1.,0.,,12456\n\
+             GRID,10,,0.,0.,0.,,1246\nCELAS2,1,100.,1,3\nCELAS2,2,100.,2,3\nCELAS2,3,100.,3,3\nCELAS2,4,100.,4,3\n\
+             RBE3,5,,10,35,1.,123,1,2,\n,3,4\nCONM2,6,10,,2.\n,0.,0.,3.\n";
+    let f = modes(d);
+    let w2: Vec<f64> = f
+        .iter()
+        .map(|f| (2.0 * std::f64::consts::PI * f).powi(2))
+        .collect();
+    assert_eq!(w2.len(), 2, "{w2:?}");
+    assert!(
+        (w2[0] - 400.0 / 3.0).abs() < 1e-6 && (w2[1] - 200.0).abs() < 1e-6,
+        "{w2:?}"
+    );
+}
