@@ -398,6 +398,16 @@ pub enum Orientation {
     Grid(i32),
 }
 
+impl Orientation {
+    /// This orientation, or the default card's (BAROR/BEAMOR) when blank.
+    pub fn or_default(&self, default: Option<&Orientation>) -> Orientation {
+        match (self, default) {
+            (Orientation::Default, Some(d)) => d.clone(),
+            (o, _) => o.clone(),
+        }
+    }
+}
+
 /// Three slots: X1/G0, X2, X3.
 pub struct Orient;
 impl FieldSpec for Orient {

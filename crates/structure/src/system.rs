@@ -85,6 +85,11 @@ pub struct System {
     pub warnings: Vec<Diagnostic>,
 }
 
+/// Whether a bar or beam releases any end component (PA/PB).
+fn has_pins(pa: Option<Dofs>, pb: Option<Dofs>) -> bool {
+    pa.is_some_and(|p| !p.is_empty()) || pb.is_some_and(|p| !p.is_empty())
+}
+
 /// Cards of the deck that describe structure but are not handled by the modal solution yet.
 fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
     let b = &deck.bulk;
@@ -207,7 +212,7 @@ impl<'a> Builder<'a> {
         for e in &b.cbars {
             let label = format!("CBAR {}", e.eid);
             let d = e.with_defaults(baror);
-            if e.pa.is_some_and(|p| !p.is_empty()) || e.pb.is_some_and(|p| !p.is_empty()) {
+            if has_pins(e.pa, e.pb) {
                 self.err(
                     e.loc,
                     label,
@@ -287,7 +292,7 @@ impl<'a> Builder<'a> {
         for e in &b.cbeams {
             let label = format!("CBEAM {}", e.eid);
             let d = e.with_defaults(beamor);
-            if e.pa.is_some_and(|p| !p.is_empty()) || e.pb.is_some_and(|p| !p.is_empty()) {
+            if has_pins(e.pa, e.pb) {
                 self.err(
                     e.loc,
                     label,

@@ -184,10 +184,7 @@ impl Cbar {
     pub fn with_defaults(&self, baror: Option<&Baror>) -> BarDefaults {
         BarDefaults {
             pid: self.pid.or(baror.and_then(|b| b.pid)).unwrap_or(self.eid),
-            orientation: match (&self.orientation, baror) {
-                (Orientation::Default, Some(b)) => b.orientation.clone(),
-                (o, _) => o.clone(),
-            },
+            orientation: self.orientation.or_default(baror.map(|b| &b.orientation)),
             offt: self
                 .offt
                 .clone()
@@ -277,10 +274,7 @@ impl Cbeam {
     pub fn with_defaults(&self, beamor: Option<&Beamor>) -> BeamDefaults {
         BeamDefaults {
             pid: self.pid.or(beamor.and_then(|b| b.pid)).unwrap_or(self.eid),
-            orientation: match (&self.orientation, beamor) {
-                (Orientation::Default, Some(b)) => b.orientation.clone(),
-                (o, _) => o.clone(),
-            },
+            orientation: self.orientation.or_default(beamor.map(|b| &b.orientation)),
             flag: self
                 .offt_bit
                 .clone()
