@@ -152,3 +152,94 @@ pub fn lowest(
         mqs.push(mw);
     }
 }
+
+/// The number of eigenvalues λ < `shift` of K φ = λ M φ (K, M symmetric, M positive semi-definite):
+/// by Sylvester's law of inertia, the number of negative pivots of the LDLᵀ factorization of
+/// K − shift·M (sparse, AMD-ordered, simplicial; faer). This is the Sturm-sequence check that no root
+/// below the shift was missed.
+pub fn count_below(k: &Sparse, m: &Sparse, shift: f64) -> Result<usize, EigenError> {
+    use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+    use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+    use faer::sparse::linalg::amd;
+    use faer::sparse::linalg::cholesky::simplicial;
+    use faer::sparse::SymbolicSparseColMat;
+    let n = k.n;
+    let fail = |_| EigenError::NotConverged;
+    // The upper triangle of K − shift·M.
+    let upper: Vec<Triplet<usize, usize, f64>> = k
+        .entries
+        .iter()
+        .map(|&(i, j, v)| (i, j, v))
+        .chain(m.entries.iter().map(|&(i, j, v)| (i, j, -shift * v)))
+        .filter(|&(i, j, _)| i <= j)
+        .map(|(i, j, v)| Triplet::new(i, j, v))
+        .collect();
+    let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &upper)
+        .map_err(|_| EigenError::NotConverged)?;
+    let nnz = a.compute_nnz();
+    let mut perm = vec![0usize; n];
+    let mut perm_inv = vec![0usize; n];
+    {
+        let mut mem = MemBuffer::try_new(amd::order_scratch::<usize>(n, nnz)).map_err(fail)?;
+        amd::order(
+            &mut perm,
+            &mut perm_inv,
+            a.symbolic(),
+            amd::Control::default(),
+            MemStack::new(&mut mem),
+        )
+        .map_err(|_| EigenError::NotConverged)?;
+    }
+    let perm_ref = faer::perm::PermRef::new_checked(&perm, &perm_inv, n);
+    let mut col_ptr = vec![0usize; n + 1];
+    let mut row_idx = vec![0usize; nnz];
+    let mut vals = vec![0.0f64; nnz];
+    {
+        let mut mem = MemBuffer::try_new(
+            faer::sparse::utils::permute_self_adjoint_scratch::<usize>(n),
+        )
+        .map_err(fail)?;
+        faer::sparse::utils::permute_self_adjoint_to_unsorted(
+            &mut vals,
+            &mut col_ptr,
+            &mut row_idx,
+            a.as_ref(),
+            perm_ref,
+            Side::Upper,
+            Side::Upper,
+            MemStack::new(&mut mem),
+        );
+    }
+    let sym = SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx);
+    let ap = SparseColMat::<usize, f64>::new(sym, vals);
+    let mut mem = MemBuffer::try_new(StackReq::any_of(&[
+        simplicial::prefactorize_symbolic_cholesky_scratch::<usize>(n, nnz),
+        simplicial::factorize_simplicial_symbolic_cholesky_scratch::<usize>(n),
+        simplicial::factorize_simplicial_numeric_ldlt_scratch::<usize, f64>(n),
+    ]))
+    .map_err(fail)?;
+    let stack = MemStack::new(&mut mem);
+    let mut etree = vec![0isize; n];
+    let mut col_counts = vec![0usize; n];
+    simplicial::prefactorize_symbolic_cholesky(&mut etree, &mut col_counts, ap.symbolic(), stack);
+    let symbolic = simplicial::factorize_simplicial_symbolic_cholesky(
+        ap.symbolic(),
+        // SAFETY: `etree` was filled by `prefactorize_symbolic_cholesky` just above.
+        unsafe { simplicial::EliminationTreeRef::from_inner(&etree) },
+        &col_counts,
+        stack,
+    )
+    .map_err(|_| EigenError::NotConverged)?;
+    let mut l_values = vec![0.0f64; symbolic.len_val()];
+    simplicial::factorize_simplicial_numeric_ldlt::<usize, f64>(
+        &mut l_values,
+        ap.as_ref(),
+        LdltRegularization::default(),
+        &symbolic,
+        stack,
+    )
+    .map_err(|_| EigenError::NotConverged)?;
+    // Column j of the simplicial factor starts with its diagonal, D_jj.
+    let cp = symbolic.col_ptr();
+    Ok((0..n).filter(|&j| l_values[cp[j]] < 0.0).count())
+}

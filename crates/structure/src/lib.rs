@@ -149,12 +149,6 @@ pub fn normal_modes(
         let k_max = k.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         (vals, vecs, MassMatrix::Dense(m), k_max)
     } else {
-        let Some(nd) = req.nd else {
-            return Err(fail(format!(
-                "{}: a model of {} free DOFs needs the sparse solver, which needs ND (a frequency range alone needs the Sturm count, not implemented yet)",
-                req.label, system.n_a
-            )));
-        };
         let (k, m) = system.reduced_sparse();
         let tr = |s: &lanczos::Sparse| {
             s.entries
@@ -165,10 +159,44 @@ pub fn normal_modes(
         };
         let (tk, tm) = (tr(&k), tr(&m));
         let sigma = -1e-4 * if tm > 0.0 { tk / tm } else { 1.0 };
-        let (vals, vecs) =
-            lanczos::lowest(&k, &m, nd, sigma).map_err(|e| fail(format!("{}: {e}", req.label)))?;
-        let k_max = k.entries.iter().fold(0.0f64, |a, e| a.max(e.2.abs()));
-        (vals, vecs, MassMatrix::Sparse(m), k_max)
+        let err = |e: eigen::EigenError| fail(format!("{}: {e}", req.label));
+        let lambda_of = |f: f64| (2.0 * std::f64::consts::PI * f).powi(2);
+        // How many roots to find: ND, or the Sturm count below the top of the range.
+        let below_top = match req.f_range.1 {
+            Some(hi) => Some(lanczos::count_below(&k, &m, lambda_of(hi)).map_err(err)?),
+            None => None,
+        };
+        let nd = match (req.nd, below_top) {
+            (Some(nd), Some(c)) => nd.min(c),
+            (Some(nd), None) => nd,
+            (None, Some(c)) => c,
+            (None, None) => {
+                return Err(fail(format!(
+                    "{}: neither ND nor an upper frequency is given",
+                    req.label
+                )));
+            }
+        };
+        if nd == 0 {
+            (Vec::new(), Vec::new(), MassMatrix::Sparse(m), 0.0)
+        } else {
+            let (vals, vecs) = lanczos::lowest(&k, &m, nd, sigma).map_err(err)?;
+            // Sturm check: exactly as many roots lie below the highest one found (just above it).
+            let top = *vals.last().expect("nd > 0");
+            let cut = top + 1e-6 * top.abs().max(1e-12 * tk / tm.max(f64::MIN_POSITIVE));
+            let count = lanczos::count_below(&k, &m, cut).map_err(err)?;
+            if count > vals.len() {
+                return Err(fail(format!(
+                    "{}: the Sturm count finds {count} roots below {:.6e}, the Lanczos iteration {}: {} were missed",
+                    req.label,
+                    top,
+                    vals.len(),
+                    count - vals.len()
+                )));
+            }
+            let k_max = k.entries.iter().fold(0.0f64, |a, e| a.max(e.2.abs()));
+            (vals, vecs, MassMatrix::Sparse(m), k_max)
+        }
     };
     let two_pi = 2.0 * std::f64::consts::PI;
     let hz = |l: f64| l.max(0.0).sqrt() / two_pi;

@@ -142,4 +142,20 @@ fn sparse_lanczos_agrees_with_the_dense_solver() {
             .sum();
         assert!((gm - 1.0).abs() < 1e-9, "{gm}");
     }
+    // Sturm counts between the roots.
+    for i in 0..8 {
+        let mid = if i + 1 < dense.len() {
+            0.5 * (dense[i] + dense[i + 1])
+        } else {
+            1.1 * dense[i]
+        };
+        if (dense[i + 1] - dense[i]).abs() > 1e-6 * dense[i] {
+            assert_eq!(
+                lanczos::count_below(&ks, &ms, mid).unwrap(),
+                i + 1,
+                "below {mid}"
+            );
+        }
+    }
+    assert_eq!(lanczos::count_below(&ks, &ms, 0.5 * dense[0]).unwrap(), 0);
 }
