@@ -165,8 +165,52 @@ fn run_deck(
         return Ok(ExitCode::from(1));
     }
     let mut results = Vec::new();
+    let mut timings = Vec::new();
     for sub in deck.case.resolved_subcases() {
-        match aeroflutter_structure::normal_modes(&deck, &model, &sub.requests) {
+        // A spinner on the terminal (hidden when standard error is not one), and the time of each stage.
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        let mut stages: Vec<(String, std::time::Instant)> = Vec::new();
+        let mut on_stage = |stage: aeroflutter_structure::Stage| {
+            use aeroflutter_structure::Stage;
+            let name = match stage {
+                Stage::Assembling => "assembly".to_string(),
+                Stage::Factorizing { n } => format!("factorization ({n} DOFs)"),
+                Stage::Lanczos { step, max, wanted } => {
+                    bar.set_message(format!(
+                        "subcase {}: Lanczos step {step} (at most {max}) for {wanted} roots",
+                        sub.id
+                    ));
+                    if step > 1 {
+                        return;
+                    }
+                    "Lanczos".to_string()
+                }
+                Stage::SturmCheck => "Sturm check".to_string(),
+            };
+            if !name.starts_with("Lanczos") {
+                bar.set_message(format!("subcase {}: {name}", sub.id));
+            }
+            stages.push((name, std::time::Instant::now()));
+        };
+        let outcome = aeroflutter_structure::normal_modes_with_progress(
+            &deck,
+            &model,
+            &sub.requests,
+            &mut on_stage,
+        );
+        let end = std::time::Instant::now();
+        bar.finish_and_clear();
+        let spans: Vec<String> = stages
+            .iter()
+            .enumerate()
+            .map(|(i, (name, t))| {
+                let next = stages.get(i + 1).map_or(end, |s| s.1);
+                format!("{name} {:.2} s", (next - *t).as_secs_f64())
+            })
+            .collect();
+        timings.push(spans.join(", "));
+        match outcome {
             Ok(m) => {
                 for w in &m.warnings {
                     eprintln!("{w}");
@@ -192,7 +236,7 @@ fn run_deck(
         aeroflutter_reports::json_normal_modes(&deck, &results),
     )?;
     let mut summary = String::new();
-    for (sub, m) in &results {
+    for ((sub, m), time) in results.iter().zip(&timings) {
         let vtu = if results.len() == 1 {
             out.join(format!("{stem}_modes.vtu"))
         } else {
@@ -218,6 +262,7 @@ fn run_deck(
                 x.number, x.frequency_hz
             ));
         }
+        summary.push_str(&format!("  time: {time}\n"));
     }
     summary.push_str(&format!(
         "results: {} and {}\n",

@@ -29,12 +29,40 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The lowest `nd` eigenpairs (λ ascending, vectors M-normalized), or every one if the space is smaller.
+/// `step(j, max)` is called at each Lanczos step.
+///
+/// The shift matters for the speed: with σ far below the roots, (λ − σ)⁻¹ crowds them together. A
+/// first short run from `sigma` estimates the lowest elastic root λ₁, and the solution proper shifts
+/// to σ = −λ₁/2 (still below every root, rigid-body modes included).
 pub fn lowest(
     k: &Sparse,
     m: &Sparse,
     nd: usize,
     sigma: f64,
+    step: &mut dyn FnMut(usize, usize),
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>), EigenError> {
+    let trial = run(k, m, nd.min(k.n), sigma, 30, &mut |_, _| {})?;
+    let scale = trial.0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let sigma = match trial.0.iter().copied().find(|&l| l > 1e-8 * scale) {
+        Some(l1) if -0.5 * l1 > sigma => -0.5 * l1,
+        _ => sigma,
+    };
+    let (vals, vecs, converged) = run(k, m, nd, sigma, k.n.min(20 * nd + 200), step)?;
+    if !converged {
+        return Err(EigenError::NotConverged);
+    }
+    Ok((vals, vecs))
+}
+
+/// Lanczos from shift `sigma` for at most `max_steps`: the lowest `nd` Ritz pairs and whether they converged.
+fn run(
+    k: &Sparse,
+    m: &Sparse,
+    nd: usize,
+    sigma: f64,
+    max_steps: usize,
+    step: &mut dyn FnMut(usize, usize),
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, bool), EigenError> {
     let n = k.n;
     if n == 0 {
         return Err(EigenError::Empty);
@@ -83,11 +111,12 @@ pub fn lowest(
     let mut qs: Vec<Vec<f64>> = vec![q];
     let mut mqs: Vec<Vec<f64>> = vec![mq];
     let (mut alpha, mut beta): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-    let max_steps = n.min(20 * nd + 200);
+    let max_steps = max_steps.min(n).max(1);
     let tol = 1e-10;
     let mut check_at = (2 * nd + 10).min(max_steps);
     loop {
         let j = qs.len() - 1;
+        step(j + 1, max_steps);
         let mut w = op(&qs[j], &mut mx);
         // Full reorthogonalization in the M-inner product, twice (the first pass gives α_j).
         let a_j = dot(&w, &mqs[j]);
@@ -127,9 +156,7 @@ pub fn lowest(
                 .iter()
                 .all(|&i| (b * s[(steps - 1, i)]).abs() <= tol * theta[i].abs());
             if converged || exhausted {
-                if !converged && steps < n {
-                    return Err(EigenError::NotConverged);
-                }
+                let converged = converged || steps >= n;
                 let mut vals = Vec::with_capacity(want);
                 let mut vecs = Vec::with_capacity(want);
                 for &i in &order[..want] {
@@ -141,7 +168,7 @@ pub fn lowest(
                     }
                     vecs.push(x);
                 }
-                return Ok((vals, vecs));
+                return Ok((vals, vecs, converged));
             }
             check_at = (steps + nd.max(10)).min(max_steps);
         }

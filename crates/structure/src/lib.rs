@@ -130,6 +130,33 @@ pub fn normal_modes(
     model: &Model,
     requests: &CaseRequests,
 ) -> Result<NormalModes, Vec<Diagnostic>> {
+    normal_modes_with_progress(deck, model, requests, &mut |_| {})
+}
+
+/// The stages of a normal-modes solution, reported as they start (for a progress display).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stage {
+    /// Element matrices and constraints.
+    Assembling,
+    /// The factorization of K − σM (dense or sparse), `n` free DOFs.
+    Factorizing { n: usize },
+    /// Lanczos step `step` of at most `max`, looking for `wanted` roots.
+    Lanczos {
+        step: usize,
+        max: usize,
+        wanted: usize,
+    },
+    /// The Sturm count that checks the roots found.
+    SturmCheck,
+}
+
+/// [`normal_modes`], calling `progress` as each stage starts.
+pub fn normal_modes_with_progress(
+    deck: &Deck,
+    model: &Model,
+    requests: &CaseRequests,
+    progress: &mut dyn FnMut(Stage),
+) -> Result<NormalModes, Vec<Diagnostic>> {
     let file = deck.files[0].clone();
     let at = requests.given_at.get("METHOD").copied().unwrap_or_default();
     let fail = |msg: String| vec![Diagnostic::error(&file, at.line, "METHOD", msg)];
@@ -141,7 +168,9 @@ pub fn normal_modes(
     let Some(req) = request(deck, sid as i32) else {
         return Err(fail(format!("METHOD = {sid}: no EIGRL or EIGR {sid}")));
     };
+    progress(Stage::Assembling);
     let system = System::build(deck, model, requests)?;
+    progress(Stage::Factorizing { n: system.n_a });
     let (vals, vecs, m_a, k_max) = if system.n_a <= eigen::DENSE_LIMIT {
         let (k, m) = system.reduced();
         let (vals, vecs) =
@@ -180,10 +209,18 @@ pub fn normal_modes(
         if nd == 0 {
             (Vec::new(), Vec::new(), MassMatrix::Sparse(m), 0.0)
         } else {
-            let (vals, vecs) = lanczos::lowest(&k, &m, nd, sigma).map_err(err)?;
+            let (vals, vecs) = lanczos::lowest(&k, &m, nd, sigma, &mut |step, max| {
+                progress(Stage::Lanczos {
+                    step,
+                    max,
+                    wanted: nd,
+                })
+            })
+            .map_err(err)?;
             // Sturm check: exactly as many roots lie below the highest one found (just above it).
             let top = *vals.last().expect("nd > 0");
             let cut = top + 1e-6 * top.abs().max(1e-12 * tk / tm.max(f64::MIN_POSITIVE));
+            progress(Stage::SturmCheck);
             let count = lanczos::count_below(&k, &m, cut).map_err(err)?;
             if count > vals.len() {
                 return Err(fail(format!(
