@@ -24,6 +24,9 @@ impl Sparse {
     }
 }
 
+/// Eigenvalues and their vectors.
+type Eigenpairs = (Vec<f64>, Vec<Vec<f64>>);
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -41,13 +44,13 @@ pub fn lowest(
     sigma: f64,
     step: &mut dyn FnMut(usize, usize),
 ) -> Result<(Vec<f64>, Vec<Vec<f64>>), EigenError> {
-    let trial = run(k, m, nd.min(k.n), sigma, 30, &mut |_, _| {})?;
-    let scale = trial.0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let sigma = match trial.0.iter().copied().find(|&l| l > 1e-8 * scale) {
+    let ((trial, _), _) = run(k, m, nd.min(k.n), sigma, 30, &mut |_, _| {})?;
+    let scale = trial.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let sigma = match trial.iter().copied().find(|&l| l > 1e-8 * scale) {
         Some(l1) if -0.5 * l1 > sigma => -0.5 * l1,
         _ => sigma,
     };
-    let (vals, vecs, converged) = run(k, m, nd, sigma, k.n.min(20 * nd + 200), step)?;
+    let ((vals, vecs), converged) = run(k, m, nd, sigma, k.n.min(20 * nd + 200), step)?;
     if !converged {
         return Err(EigenError::NotConverged);
     }
@@ -62,7 +65,7 @@ fn run(
     sigma: f64,
     max_steps: usize,
     step: &mut dyn FnMut(usize, usize),
-) -> Result<(Vec<f64>, Vec<Vec<f64>>, bool), EigenError> {
+) -> Result<(Eigenpairs, bool), EigenError> {
     let n = k.n;
     if n == 0 {
         return Err(EigenError::Empty);
@@ -168,7 +171,7 @@ fn run(
                     }
                     vecs.push(x);
                 }
-                return Ok((vals, vecs, converged));
+                return Ok(((vals, vecs), converged));
             }
             check_at = (steps + nd.max(10)).min(max_steps);
         }
