@@ -1117,6 +1117,30 @@ impl System {
                 Class::Spc
             });
         }
+        // The mass matrix must be positive semi-definite: a negative diagonal term (a negative CONM2,
+        // CMASS or density) makes it indefinite.
+        let mut diag = vec![0.0f64; n_g];
+        for &(i, j, v) in &b.m.entries {
+            if i == j {
+                diag[i] += v;
+            }
+        }
+        let scale = diag.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let negative: Vec<usize> = (0..n_g).filter(|&d| diag[d] < -1e-12 * scale).collect();
+        if let Some(&d) = negative.first() {
+            let f = deck.file(Loc::default()).to_string();
+            return Err(vec![Diagnostic::error(
+                &f,
+                0,
+                "",
+                format!(
+                    "the mass matrix is not positive semi-definite: {} has mass {:e} ({} such DOFs); check negative masses, densities and NSM",
+                    name_of(d),
+                    diag[d],
+                    negative.len()
+                ),
+            )]);
+        }
         Ok(System {
             grid_ids: model.grids.iter().map(|g| g.id).collect(),
             k_gg: b.k,

@@ -111,3 +111,17 @@ fn rbe3_averages_the_independent_motions() {
         "{w2:?}"
     );
 }
+
+#[test]
+fn a_negative_mass_is_an_error() {
+    let d = read_str("t.bdf", "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1,,0.,0.,0.,,12456\nCELAS2,1,800.,1,3\nCONM2,3,1,,-2.\n", None);
+    let (model, _) = aeroflutter_model::build(&d);
+    let sub = &d.case.resolved_subcases()[0];
+    let e = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap_err();
+    assert!(
+        e[0].to_string().contains(
+            "the mass matrix is not positive semi-definite: component 1 of grid 1 has mass -2e0"
+        ),
+        "{e:?}"
+    );
+}

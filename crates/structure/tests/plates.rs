@@ -159,3 +159,30 @@ fn sparse_lanczos_agrees_with_the_dense_solver() {
     }
     assert_eq!(lanczos::count_below(&ks, &ms, 0.5 * dense[0]).unwrap(), 0);
 }
+
+#[test]
+fn free_free_plate_has_six_rigid_body_modes() {
+    // Unconstrained: six zero roots (three translations, three rotations), then the elastic modes;
+    // the first free-free mode of a square plate (ν = 0.3): ω a² √(ρt/D) = 13.468 (Leissa, NASA SP-160).
+    let n = 16;
+    let t = 0.005;
+    let deck = plate_deck(n, t, Edges::SoftSupport, 7)
+        .lines()
+        .filter(|l| !l.starts_with("SPC1") && !l.starts_with("SPC = "))
+        .map(|l| {
+            if l.starts_with("GRID") {
+                l.trim_end_matches(",,126")
+            } else {
+                l
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let f = solve(&deck);
+    assert_eq!(f.len(), 7);
+    let first = 13.468 * scale(t);
+    for (i, fi) in f[..6].iter().enumerate() {
+        assert!(*fi < 1e-3 * first, "rigid mode {i}: {fi} Hz");
+    }
+    assert!((f[6] / first - 1.0).abs() < 1e-2, "{} vs {first}", f[6]);
+}
