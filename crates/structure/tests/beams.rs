@@ -1,16 +1,9 @@
 //! Analytic checks of the beam, rod, spring and mass elements through the whole modal solution.
 
-use aeroflutter_bulk::read_str;
+mod common;
 
-fn modes(deck: &str) -> Vec<f64> {
-    let d = read_str("t.bdf", deck, None);
-    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
-    let (model, diags) = aeroflutter_model::build(&d);
-    assert!(model.is_some(), "{diags:?}");
-    let sub = &d.case.resolved_subcases()[0];
-    let m = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap();
-    m.modes.iter().map(|m| m.frequency_hz).collect()
-}
+use aeroflutter_bulk::read_str;
+use common::frequencies as modes;
 
 /// A cantilever along x of `n` CBARs: E = 7e10, I1 = I2 = 1e-8, A = 1e-4, ρ = 2700, L = 1.
 fn cantilever(n: usize, coupled: bool, k1: &str) -> String {

@@ -1,6 +1,9 @@
 //! Plate modes of CQUAD4 meshes against classical thin-plate solutions (Leissa, NASA SP-160).
 
+mod common;
+
 use aeroflutter_bulk::read_str;
+use common::frequencies as solve;
 
 #[derive(Clone, Copy, PartialEq)]
 enum Edges {
@@ -58,16 +61,6 @@ fn plate_deck(n: usize, t: f64, edges: Edges, nd: usize) -> String {
         }
     }
     s
-}
-
-fn solve(s: &str) -> Vec<f64> {
-    let d = read_str("plate.bdf", s, None);
-    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
-    let (model, diags) = aeroflutter_model::build(&d);
-    assert!(model.is_some(), "{diags:?}");
-    let sub = &d.case.resolved_subcases()[0];
-    let m = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap();
-    m.modes.iter().map(|m| m.frequency_hz).collect()
 }
 
 /// √(D/(ρt)) / (2π) for the plate above.
