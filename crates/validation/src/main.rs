@@ -42,6 +42,10 @@ fn main() -> ExitCode {
     );
     for (rel, entry) in &reference {
         let path = root.join(rel);
+        if !path.is_file() {
+            println!("{rel:<66} SKIPPED: not in this copy of the validation data");
+            continue;
+        }
         let mut problems: Vec<String> = Vec::new();
         let t0 = Instant::now();
         let deck = match read_file(&path) {
@@ -130,28 +134,79 @@ fn main() -> ExitCode {
             println!("    {p}");
         }
     }
-    // Every deck file under nastran/ must have been read by some deck (directly or as an INCLUDE).
-    let mut unread = Vec::new();
+    // Every other deck file under nastran/ (one this list does not know, or an INCLUDE no listed deck
+    // reads): a file with executive control is a deck and must read without errors; a bulk-only file
+    // that no deck includes is read too, and its dangling references are reported as a fragment's.
+    let mut others = Vec::new();
     walk(&root.join("nastran"), &mut |p| {
         let ext = p
             .extension()
             .and_then(|e| e.to_str())
             .unwrap_or("")
             .to_ascii_lowercase();
-        if ["bdf", "dat", "inp", "inc", "nas"].contains(&ext.as_str()) {
+        if ["bdf", "dat", "inp", "inc", "nas", "blk"].contains(&ext.as_str()) {
             let c = p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
             if !read_files.contains(&c) {
-                unread.push(p.display().to_string());
+                others.push(p.to_path_buf());
             }
         }
     });
-    if unread.is_empty() {
+    let mut fragments = 0;
+    // Decks first, so that the INCLUDEs they read are not taken for fragments.
+    let decks: Vec<(PathBuf, Option<aeroflutter_bulk::Deck>)> = others
+        .iter()
+        .map(|p| (p.clone(), read_file(p).ok()))
+        .collect();
+    let mut included: BTreeSet<PathBuf> = BTreeSet::new();
+    for (_, d) in &decks {
+        if let Some(d) = d.as_ref().filter(|d| d.has_exec) {
+            included.extend(d.files[1..].iter().map(|f| {
+                Path::new(f)
+                    .canonicalize()
+                    .unwrap_or_else(|_| PathBuf::from(f))
+            }));
+        }
+    }
+    for (p, deck) in decks {
+        let rel = p.strip_prefix(&root).unwrap_or(&p).display().to_string();
+        if included.contains(&p.canonicalize().unwrap_or_else(|_| p.clone())) {
+            continue;
+        }
+        let Some(deck) = deck else {
+            println!("{rel:<66} FAIL: cannot be read");
+            failures += 1;
+            continue;
+        };
+        let (_, model_diags) = aeroflutter_model::build(&deck);
+        let reader_errors: Vec<String> = deck.errors().map(ToString::to_string).collect();
+        let model_errors = model_diags.iter().filter(|d| d.is_error()).count();
+        if !reader_errors.is_empty() {
+            println!(
+                "{rel:<66} FAIL: {} reader errors, first: {}",
+                reader_errors.len(),
+                reader_errors[0]
+            );
+            failures += 1;
+        } else if deck.has_exec && model_errors > 0 {
+            println!("{rel:<66} FAIL: {model_errors} model errors");
+            failures += 1;
+        } else if deck.has_exec {
+            println!("{rel:<66} read with no error (no reference counts for it)");
+            passes += 1;
+        } else {
+            fragments += 1;
+            println!("{rel:<66} bulk-data fragment, read with no reader error ({model_errors} references to cards outside it)");
+        }
+    }
+    if others.is_empty() {
         println!(
             "\nevery .bdf/.dat/.inp/.inc file under nastran/ was read (as a deck or an INCLUDE)"
         );
     } else {
-        failures += 1;
-        println!("\nFAIL: deck files not read by any validation case: {unread:?}");
+        println!(
+            "\n{} files under nastran/ were not in the reference list ({fragments} fragments)",
+            others.len()
+        );
     }
     let (p, f, pending) = modes::run(&root);
     passes += p;

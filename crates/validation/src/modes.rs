@@ -86,6 +86,13 @@ pub fn run(root: &Path) -> (usize, usize, usize) {
     let (mut pass, mut fail, mut pend) = (0, 0, 0);
     println!("\nNormal modes against the Nastran outputs (first real eigenvalue table; target: every printed mode within 0.1%).");
     for case in CASES {
+        if !root.join(case.deck).is_file() || !root.join(case.reference).is_file() {
+            println!(
+                "\n{}  SKIPPED: not in this copy of the validation data",
+                case.deck
+            );
+            continue;
+        }
         let text = std::fs::read_to_string(root.join(case.reference)).unwrap_or_default();
         let reference = reference_table(&text);
         println!("\n{}  (reference {})", case.deck, case.reference);
