@@ -195,9 +195,16 @@ pub fn normal_modes_with_progress(
             Some(hi) => Some(lanczos::count_below(&k, &m, lambda_of(hi)).map_err(err)?),
             None => None,
         };
+        // Roots below the bottom of the range come first in the lowest ones: find them too.
+        let below_bottom = match req.f_range.0.filter(|&lo| lo > 0.0) {
+            Some(lo) if req.nd.is_some() => {
+                lanczos::count_below(&k, &m, lambda_of(lo)).map_err(err)?
+            }
+            _ => 0,
+        };
         let nd = match (req.nd, below_top) {
-            (Some(nd), Some(c)) => nd.min(c),
-            (Some(nd), None) => nd,
+            (Some(nd), Some(c)) => (nd + below_bottom).min(c),
+            (Some(nd), None) => nd + below_bottom,
             (None, Some(c)) => c,
             (None, None) => {
                 return Err(fail(format!(
