@@ -1189,17 +1189,12 @@ impl System {
         }
     }
 
+    /// The dense form of a reduced matrix: the sparse reduction, summed into n_a × n_a.
     fn reduce(&self, t: &Triplets) -> Dense {
+        let sparse = self.reduce_sparse(t);
         let mut out = Dense::zeros(self.n_a);
-        let mut cache: HashMap<usize, Vec<(usize, f64)>> = HashMap::new();
-        for &(i, j, v) in &t.entries {
-            let ri = cache.entry(i).or_insert_with(|| self.rows(i)).clone();
-            let rj = cache.entry(j).or_insert_with(|| self.rows(j)).clone();
-            for &(a, ca) in &ri {
-                for &(bb, cb) in &rj {
-                    out.add(a, bb, ca * cb * v);
-                }
-            }
+        for (i, j, v) in sparse.entries {
+            out.add(i, j, v);
         }
         out
     }
