@@ -1275,9 +1275,11 @@ fn singular_dofs(
             Vec::new()
         }
     };
+    // Each DOF's projection once, not once per matrix entry.
+    let proj: Vec<Vec<(usize, f64)>> = (0..n_g).map(project).collect();
     for &(i, j, v) in &k.entries {
-        for (a, ca) in project(i) {
-            for (b, cb) in project(j) {
+        for &(a, ca) in &proj[i] {
+            for &(b, cb) in &proj[j] {
                 if a / 3 == b / 3 {
                     blocks.entry(a / 3).or_insert([[0.0; 3]; 3])[a % 3][b % 3] += ca * cb * v;
                 }
