@@ -11,11 +11,11 @@
 //! ```
 //!
 //! Supported so far: CBAR/PBAR, CBEAM/PBEAM (uniform), CROD/CONROD/PROD, CQUAD4/PSHELL with MAT1
-//! (MITC4 plate, bilinear membrane), CELAS1/CELAS2/PELAS,
+//! (MITC4 plate, bilinear membrane), CTRIA3/PSHELL with MAT1 (DKT plate, constant-strain membrane), CELAS1/CELAS2/PELAS,
 //! CMASS1/CMASS2/PMASS, CONM1, CONM2, RBE2, RBAR, RBE3 (least-squares weighted), SPC/SPC1/SPCADD, GRID PS, AUTOSPC, lumped and
 //! coupled mass (PARAM COUPMASS), PARAM WTMASS, a dense eigensolver for up to 3000 free DOFs and
 //! shift-invert Lanczos above that. Decks with other
-//! structural cards (CTRIA3, PCOMP, …) are refused with a message that names the card.
+//! structural cards (PCOMP, CBUSH, …) are refused with a message that names the card.
 
 // Matrix code reads best with the indices of the formulas it implements.
 #![allow(clippy::needless_range_loop)]
@@ -25,6 +25,7 @@ pub mod elements;
 pub mod lanczos;
 pub mod quad4;
 pub mod system;
+pub mod tria3;
 
 use aeroflutter_bulk::{CaseRequests, Deck, Diagnostic};
 use aeroflutter_model::Model;

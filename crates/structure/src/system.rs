@@ -34,14 +34,13 @@ struct Rod {
     nsm: f64,
 }
 
-/// A shell element's connection and property data (CQUAD4; the place for CTRIA3 once it has its own
-/// formulation: the MITC4 quadrilateral collapsed to a triangle locks, 13% stiff on a thin plate).
+/// A shell element's connection and property data: CQUAD4 (4 grids, MITC4) or CTRIA3 (3 grids, DKT).
 struct ShellElem {
     name: &'static str,
     eid: i32,
     pid: i32,
     loc: Loc,
-    g: [i32; 4],
+    g: Vec<i32>,
     zoffs: Option<f64>,
     tflag: i32,
     corners: Vec<Option<f64>>,
@@ -94,9 +93,6 @@ fn has_pins(pa: Option<Dofs>, pb: Option<Dofs>) -> bool {
 fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
     let b = &deck.bulk;
     let mut out = Vec::new();
-    if let Some(e) = b.ctria3s.first() {
-        out.push(("CTRIA3".to_string(), e.loc));
-    }
     let mut seen = BTreeSet::new();
     for e in &b.unsupported {
         let n = e.card.name.as_str();
@@ -539,12 +535,22 @@ impl<'a> Builder<'a> {
             eid: e.eid,
             pid: e.pid,
             loc: e.loc,
-            g: [e.g1, e.g2, e.g3, e.g4],
+            g: vec![e.g1, e.g2, e.g3, e.g4],
             zoffs: e.zoffs,
             tflag: e.tflag,
             corners: vec![e.t1, e.t2, e.t3, e.t4],
         });
-        let elems: Vec<ShellElem> = quads.collect();
+        let trias = b.ctria3s.iter().map(|e| ShellElem {
+            name: "CTRIA3",
+            eid: e.eid,
+            pid: e.pid,
+            loc: e.loc,
+            g: vec![e.g1, e.g2, e.g3],
+            zoffs: e.zoffs,
+            tflag: e.tflag,
+            corners: vec![e.t1, e.t2, e.t3],
+        });
+        let elems: Vec<ShellElem> = quads.chain(trias).collect();
         for e in &elems {
             let label = format!("{} {}", e.name, e.eid);
             let Some(p) = b.pshells.iter().find(|p| p.pid == e.pid) else {
@@ -610,26 +616,48 @@ impl<'a> Builder<'a> {
                 shear: m3.map(|m| m.1 * p.tst),
                 mass_per_area: rho * t + p.nsm,
             };
-            let grids = e.g;
+            let grids = &e.g;
             let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
                 grids.iter().map(|&g| self.model.grid(g)).collect();
             let Some(gs) = gs else { continue };
-            let Some((frame, xy)) = crate::quad4::quad_frame([gs[0].x, gs[1].x, gs[2].x, gs[3].x])
-            else {
-                self.err(e.loc, label, "the four grids do not span a quadrilateral");
-                continue;
+            let (frame, kl, ml) = if gs.len() == 3 {
+                let Some((frame, xy)) = crate::tria3::tria_frame([gs[0].x, gs[1].x, gs[2].x])
+                else {
+                    self.err(e.loc, label, "the three grids do not span a triangle");
+                    continue;
+                };
+                let Some((kl, area)) = crate::tria3::tria3_stiffness(&xy, &section) else {
+                    self.err(e.loc, label, "the triangle is degenerate");
+                    continue;
+                };
+                (
+                    frame,
+                    kl,
+                    crate::tria3::tria3_mass(area, section.mass_per_area, self.coupled),
+                )
+            } else {
+                let Some((frame, xy)) =
+                    crate::quad4::quad_frame([gs[0].x, gs[1].x, gs[2].x, gs[3].x])
+                else {
+                    self.err(e.loc, label, "the four grids do not span a quadrilateral");
+                    continue;
+                };
+                let Some((kl, _)) = crate::quad4::quad4_stiffness(&xy, &section) else {
+                    self.err(e.loc, label, "the quadrilateral is degenerate or not convex, or its grids are not in order around it");
+                    continue;
+                };
+                (
+                    frame,
+                    kl,
+                    crate::quad4::quad4_mass(&xy, section.mass_per_area, self.coupled),
+                )
             };
-            let Some((kl, _)) = crate::quad4::quad4_stiffness(&xy, &section) else {
-                self.err(e.loc, label, "the quadrilateral is degenerate or not convex, or its grids are not in order around it");
-                continue;
-            };
-            let ml = crate::quad4::quad4_mass(&xy, section.mass_per_area, self.coupled);
             let cds: Vec<&[[f64; 3]; 3]> = gs.iter().map(|g| &g.cd_axes).collect();
-            let a = crate::elements::element_transform(&frame, &cds, &[[0.0; 3]; 4]);
+            let a = crate::elements::element_transform(&frame, &cds, &vec![[0.0; 3]; gs.len()]);
             let k = kl.congruence(&a);
             let m = ml.congruence(&a);
-            self.scatter(&grids, &k, false);
-            self.scatter(&grids, &m, true);
+            self.scatter(grids, &k, false);
+            self.scatter(grids, &m, true);
         }
     }
 

@@ -179,3 +179,44 @@ fn free_free_plate_has_six_rigid_body_modes() {
     }
     assert!((f[6] / first - 1.0).abs() < 1e-2, "{} vs {first}", f[6]);
 }
+
+/// The plate deck with each CQUAD4 cut along a diagonal into two CTRIA3.
+fn triangulated(deck: &str) -> String {
+    let mut tri = String::new();
+    let mut eid = 1;
+    for line in deck.lines() {
+        if let Some(rest) = line.strip_prefix("CQUAD4,") {
+            let f: Vec<&str> = rest.split(',').collect();
+            tri += &format!(
+                "CTRIA3,{},1,{},{},{}\nCTRIA3,{},1,{},{},{}\n",
+                eid,
+                f[2],
+                f[3],
+                f[4],
+                eid + 1,
+                f[2],
+                f[4],
+                f[5]
+            );
+            eid += 2;
+        } else {
+            tri += line;
+            tri.push('\n');
+        }
+    }
+    tri
+}
+
+#[test]
+fn triangles_converge_to_the_thin_plate_solution() {
+    // CTRIA3 (DKT bending): clamped plate against Leissa's 35.985, simply supported against 2π².
+    let t = 0.005;
+    let f = solve(&triangulated(&plate_deck(16, t, Edges::Clamped, 1)));
+    let f1 = 35.985 * scale(t);
+    eprintln!("triangles, clamped: {} vs {f1}", f[0]);
+    assert!((f[0] / f1 - 1.0).abs() < 1e-2, "{} vs {f1}", f[0]);
+    let f = solve(&triangulated(&plate_deck(16, t, Edges::SoftSupport, 1)));
+    let f11 = 2.0 * std::f64::consts::PI.powi(2) * scale(t);
+    eprintln!("triangles, simply supported: {} vs {f11}", f[0]);
+    assert!((f[0] / f11 - 1.0).abs() < 1e-2, "{} vs {f11}", f[0]);
+}

@@ -49,7 +49,7 @@ pub const CASES: &[Case] = &[
     Case {
         deck: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.dat",
         reference: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.DIGEST.txt",
-        pending: Some("CTRIA3 shells, PBEAM neutral-axis offsets"),
+        pending: Some("PBEAM neutral-axis offsets"),
     },
 ];
 
