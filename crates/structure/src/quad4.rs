@@ -77,6 +77,65 @@ fn jacobian(
     (n, dxi, deta, j)
 }
 
+/// The plane-stress matrix of an isotropic material, times `scale` (t for membranes, 12I/T³·t³/12 for bending).
+pub(crate) fn plane_stress(e: f64, nu: f64, scale: f64) -> [[f64; 3]; 3] {
+    let c = scale * e / (1.0 - nu * nu);
+    [
+        [c, c * nu, 0.0],
+        [c * nu, c, 0.0],
+        [0.0, 0.0, c * (1.0 - nu) / 2.0],
+    ]
+}
+
+/// k += w Bᵀ D B for the strain rows `b` (over all element DOFs) and the material matrix `dm`.
+pub(crate) fn add_btdb<const N: usize>(k: &mut Dense, b: &[[f64; N]], dm: &[[f64; 3]; 3], w: f64) {
+    let n = b.len();
+    for p in 0..N {
+        for q in 0..N {
+            let mut v = 0.0;
+            for r in 0..n {
+                for c in 0..n {
+                    v += b[r][p] * dm[r][c] * b[c][q];
+                }
+            }
+            if v != 0.0 {
+                k.add(p, q, v * w);
+            }
+        }
+    }
+}
+
+/// Membrane strains (εx, εy, γxy) over the DOFs (6 per node) from the shape-function derivatives.
+pub(crate) fn membrane_b<const N: usize>(nx: &[f64], ny: &[f64]) -> [[f64; N]; 3] {
+    let mut b = [[0.0; N]; 3];
+    for i in 0..nx.len() {
+        b[0][i * 6] = nx[i];
+        b[1][i * 6 + 1] = ny[i];
+        b[2][i * 6] = ny[i];
+        b[2][i * 6 + 1] = nx[i];
+    }
+    b
+}
+
+/// Drilling: each node's θz tied with the penalty `kd` to the membrane rotation ω = ½(v,x − u,y)
+/// (shape-function derivatives at the centre), so that rigid rotations about the normal cost nothing.
+pub(crate) fn add_drilling(k: &mut Dense, nx: &[f64], ny: &[f64], kd: f64) {
+    let nodes = nx.len();
+    for i in 0..nodes {
+        let mut b = vec![0.0; 6 * nodes];
+        b[i * 6 + 5] = 1.0;
+        for m in 0..nodes {
+            b[m * 6 + 1] -= 0.5 * nx[m];
+            b[m * 6] += 0.5 * ny[m];
+        }
+        for (p, bp) in b.iter().enumerate().filter(|(_, v)| **v != 0.0) {
+            for (q, bq) in b.iter().enumerate().filter(|(_, v)| **v != 0.0) {
+                k.add(p, q, kd * bp * bq);
+            }
+        }
+    }
+}
+
 /// Stiffness (24×24, local DOFs) of the shell and its area; None for a degenerate element.
 pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f64)> {
     let mut k = Dense::zeros(24);
@@ -122,38 +181,13 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
                 ny[i] = inv[1][0] * dxi[i] + inv[1][1] * deta[i];
             }
             area += det;
-            let mut add = |b: &[[f64; 24]], dm: &[[f64; 3]; 3], n: usize, w: f64| {
-                for p in 0..24 {
-                    for q in 0..24 {
-                        let mut v = 0.0;
-                        for r in 0..n {
-                            for c in 0..n {
-                                v += b[r][p] * dm[r][c] * b[c][q];
-                            }
-                        }
-                        if v != 0.0 {
-                            k.add(p, q, v * w);
-                        }
-                    }
-                }
-            };
-            let plane = |e: f64, nu: f64, scale: f64| {
-                let c = scale * e / (1.0 - nu * nu);
-                [
-                    [c, c * nu, 0.0],
-                    [c * nu, c, 0.0],
-                    [0.0, 0.0, c * (1.0 - nu) / 2.0],
-                ]
-            };
             if let Some((e, nu)) = s.membrane {
-                let mut b = [[0.0; 24]; 3];
-                for i in 0..4 {
-                    b[0][d(i, 0)] = nx[i];
-                    b[1][d(i, 1)] = ny[i];
-                    b[2][d(i, 0)] = ny[i];
-                    b[2][d(i, 1)] = nx[i];
-                }
-                add(&b, &plane(e, nu, s.t), 3, det);
+                add_btdb(
+                    &mut k,
+                    &membrane_b::<24>(&nx, &ny),
+                    &plane_stress(e, nu, s.t),
+                    det,
+                );
             }
             if let Some((e, nu, f)) = s.bending {
                 // κ = (βx,x, βy,y, βx,y + βy,x), βx = θy, βy = −θx.
@@ -164,7 +198,12 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
                     b[2][d(i, 4)] = ny[i];
                     b[2][d(i, 3)] = -nx[i];
                 }
-                add(&b, &plane(e, nu, f * s.t.powi(3) / 12.0), 3, det);
+                add_btdb(
+                    &mut k,
+                    &b,
+                    &plane_stress(e, nu, f * s.t.powi(3) / 12.0),
+                    det,
+                );
             }
             if let Some(g) = shear_g {
                 // Interpolated covariant strains, then γ = J⁻¹ e.
@@ -179,17 +218,12 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
                     b[1][p] = inv[1][0] * e[0][p] + inv[1][1] * e[1][p];
                 }
                 let gt = g * s.t;
-                add(
-                    &b,
-                    &[[gt, 0.0, 0.0], [0.0, gt, 0.0], [0.0, 0.0, 0.0]],
-                    2,
-                    det,
-                );
+                let dm = [[gt, 0.0, 0.0], [0.0, gt, 0.0], [0.0, 0.0, 0.0]];
+                add_btdb(&mut k, &b[..2], &dm, det);
             }
         }
     }
-    // Drilling: each node's θz tied to the membrane rotation ω = ½(v,x − u,y) at the centre with a
-    // small penalty, so that rigid rotations about the normal cost nothing.
+    // Drilling, with a small penalty.
     if let Some((e, _)) = s.membrane.or(s.bending.map(|(e, nu, _)| (e, nu))) {
         let (_, dxi, deta, j) = jacobian(xy, 0.0, 0.0);
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
@@ -197,24 +231,13 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
             [j[1][1] / det, -j[0][1] / det],
             [-j[1][0] / det, j[0][0] / det],
         ];
-        let kd = 1e-6 * e * s.t * area;
-        for i in 0..4 {
-            let mut b = [0.0; 24];
-            b[d(i, 5)] = 1.0;
-            for m in 0..4 {
-                let nx = inv[0][0] * dxi[m] + inv[0][1] * deta[m];
-                let ny = inv[1][0] * dxi[m] + inv[1][1] * deta[m];
-                b[d(m, 1)] -= 0.5 * nx;
-                b[d(m, 0)] += 0.5 * ny;
-            }
-            for p in 0..24 {
-                for q in 0..24 {
-                    if b[p] != 0.0 && b[q] != 0.0 {
-                        k.add(p, q, kd * b[p] * b[q]);
-                    }
-                }
-            }
-        }
+        let nx: Vec<f64> = (0..4)
+            .map(|m| inv[0][0] * dxi[m] + inv[0][1] * deta[m])
+            .collect();
+        let ny: Vec<f64> = (0..4)
+            .map(|m| inv[1][0] * dxi[m] + inv[1][1] * deta[m])
+            .collect();
+        add_drilling(&mut k, &nx, &ny, 1e-6 * e * s.t * area);
     }
     Some((k, area))
 }

@@ -3,7 +3,7 @@
 //! drilling penalty of the quadrilateral. Local DOFs per node: u, v, w, θx, θy, θz in the element frame.
 
 use crate::elements::Dense;
-use crate::quad4::ShellSection;
+use crate::quad4::{add_btdb, add_drilling, membrane_b, plane_stress, ShellSection};
 use aeroflutter_model::coord::{cross, dot, norm, sub, Vec3};
 
 /// The element frame (x along edge 1-2, z the normal) and the nodes' coordinates in it.
@@ -116,41 +116,16 @@ pub fn tria3_stiffness(xy: &[[f64; 2]; 3], s: &ShellSection) -> Option<(Dense, f
         .collect();
     let d = |node: usize, comp: usize| node * 6 + comp;
     let mut k = Dense::zeros(18);
-    let plane = |e: f64, nu: f64, scale: f64| {
-        let c = scale * e / (1.0 - nu * nu);
-        [
-            [c, c * nu, 0.0],
-            [c * nu, c, 0.0],
-            [0.0, 0.0, c * (1.0 - nu) / 2.0],
-        ]
-    };
-    let mut add = |b: &[[f64; 18]; 3], dm: &[[f64; 3]; 3], w: f64| {
-        for p in 0..18 {
-            for q in 0..18 {
-                let mut v = 0.0;
-                for r in 0..3 {
-                    for c in 0..3 {
-                        v += b[r][p] * dm[r][c] * b[c][q];
-                    }
-                }
-                if v != 0.0 {
-                    k.add(p, q, v * w);
-                }
-            }
-        }
-    };
     if let Some((e, nu)) = s.membrane {
-        let mut b = [[0.0; 18]; 3];
-        for i in 0..3 {
-            b[0][d(i, 0)] = nx[i];
-            b[1][d(i, 1)] = ny[i];
-            b[2][d(i, 0)] = ny[i];
-            b[2][d(i, 1)] = nx[i];
-        }
-        add(&b, &plane(e, nu, s.t), area);
+        add_btdb(
+            &mut k,
+            &membrane_b::<18>(&nx, &ny),
+            &plane_stress(e, nu, s.t),
+            area,
+        );
     }
     if let Some((e, nu, f)) = s.bending {
-        let db = plane(e, nu, f * s.t.powi(3) / 12.0);
+        let db = plane_stress(e, nu, f * s.t.powi(3) / 12.0);
         for &(xi, eta) in &[
             (1.0 / 6.0, 1.0 / 6.0),
             (2.0 / 3.0, 1.0 / 6.0),
@@ -166,27 +141,11 @@ pub fn tria3_stiffness(xy: &[[f64; 2]; 3], s: &ShellSection) -> Option<(Dense, f
                     }
                 }
             }
-            add(&b, &db, area / 3.0);
+            add_btdb(&mut k, &b, &db, area / 3.0);
         }
     }
     if let Some((e, _)) = s.membrane.or(s.bending.map(|(e, nu, _)| (e, nu))) {
-        // Drilling: θz of each node tied to the membrane rotation ω = ½(v,x − u,y).
-        let kd = 1e-6 * e * s.t * area;
-        for i in 0..3 {
-            let mut b = [0.0; 18];
-            b[d(i, 5)] = 1.0;
-            for m in 0..3 {
-                b[d(m, 1)] -= 0.5 * nx[m];
-                b[d(m, 0)] += 0.5 * ny[m];
-            }
-            for p in 0..18 {
-                for q in 0..18 {
-                    if b[p] != 0.0 && b[q] != 0.0 {
-                        k.add(p, q, kd * b[p] * b[q]);
-                    }
-                }
-            }
-        }
+        add_drilling(&mut k, &nx, &ny, 1e-6 * e * s.t * area);
     }
     Some((k, area))
 }
