@@ -171,15 +171,17 @@ pub fn beam_stiffness_local(s: &BeamSection, l: f64) -> Dense {
     k
 }
 
-/// Local 12×12 mass of a beam of mass `m` per length: lumped (half the mass at each end, in the
-/// three translations) or coupled (the consistent matrices of linear axial and cubic bending shape
-/// functions, Przemieniecki §11.3, without rotary inertia; torsional inertia `i_polar` per length).
+/// Local 12×12 mass of a beam of mass `m` and torsional inertia `i_polar` per length: lumped (half
+/// of each at either end: translations and twist) or coupled (the consistent matrices of linear
+/// axial/torsion and cubic bending shape functions, Przemieniecki §11.3, without rotary inertia).
 pub fn beam_mass_local(m: f64, i_polar: f64, l: f64, coupled: bool) -> Dense {
     let mut ms = Dense::zeros(12);
     if !coupled {
         for i in [0, 1, 2, 6, 7, 8] {
             ms.add(i, i, 0.5 * m * l);
         }
+        ms.add(3, 3, 0.5 * i_polar * l);
+        ms.add(9, 9, 0.5 * i_polar * l);
         return ms;
     }
     let mut put = |i: usize, j: usize, v: f64| {
@@ -303,6 +305,32 @@ pub fn vector_to_basic(v: Vec3, axes: &[Vec3; 3]) -> Vec3 {
     out
 }
 
+/// The 12×12 local transformation from the shear-centre axis to the neutral axis at (n1, n2)
+/// (element y, z) of each end, u_n = u + θ × r with r = (0, n1, n2): the axial DOF only
+/// (u_n = u + n2 θy − n1 θz), or, `rigid`, all three translations (for the mass at the centroid).
+pub fn neutral_axis_transform(n: [[f64; 2]; 2], rigid: bool) -> Dense {
+    let mut t = Dense::zeros(12);
+    for i in 0..12 {
+        t.a[i * 12 + i] = 1.0;
+    }
+    for (end, [n1, n2]) in n.iter().enumerate() {
+        let o = 6 * end;
+        t.a[o * 12 + o + 4] = *n2;
+        t.a[o * 12 + o + 5] = -*n1;
+        if rigid {
+            t.a[(o + 1) * 12 + o + 3] = -*n2;
+            t.a[(o + 2) * 12 + o + 3] = *n1;
+        }
+    }
+    t
+}
+
+/// Dense solve for the unit tests of the element matrices.
+#[cfg(test)]
+pub(crate) fn tests_solve(a: Vec<Vec<f64>>, b: Vec<f64>) -> Vec<f64> {
+    tests::solve(a, b)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -379,5 +407,75 @@ mod tests {
                 && m[5][5].abs() < 1e-12
         );
         assert!((m[1][3] + 6.0).abs() < 1e-12 && (m[0][4] - 6.0).abs() < 1e-12);
+    }
+
+    pub(crate) fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for c in 0..n {
+            let p = (c..n)
+                .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+                .unwrap();
+            a.swap(c, p);
+            b.swap(c, p);
+            for r in c + 1..n {
+                let f = a[r][c] / a[c][c];
+                for k in c..n {
+                    a[r][k] -= f * a[c][k];
+                }
+                b[r] -= f * b[c];
+            }
+        }
+        let mut x = vec![0.0; n];
+        for r in (0..n).rev() {
+            let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
+            x[r] = (b[r] - s) / a[r][r];
+        }
+        x
+    }
+
+    #[test]
+    fn neutral_axis_offset_bends_about_the_neutral_axis() {
+        // A cantilever (end A clamped) whose neutral axis lies n2 from the shear-centre axis in
+        // element z, loaded at B by a moment about y: no axial force at the neutral axis, so
+        // u_B = −n2 θy and θy = M L / (E I2); a force along x adds the moment P·n2.
+        let (l, n2) = (2.0, 0.05);
+        let s = BeamSection {
+            e: 7e10,
+            g: 2.7e10,
+            a: 1e-3,
+            i1: 2e-7,
+            i2: 3e-7,
+            j: 1e-7,
+            k1: None,
+            k2: None,
+            mass_per_length: 2.7,
+        };
+        let t = neutral_axis_transform([[0.0, n2], [0.0, n2]], false);
+        let k = beam_stiffness_local(&s, l).congruence(&t);
+        assert!(sym(&k));
+        let kbb: Vec<Vec<f64>> = (6..12)
+            .map(|i| (6..12).map(|j| k.get(i, j)).collect())
+            .collect();
+        let m = 1e3;
+        let x = solve(kbb.clone(), vec![0.0, 0.0, 0.0, 0.0, m, 0.0]);
+        let theta = m * l / (s.e * s.i2);
+        assert!((x[4] - theta).abs() < 1e-9 * theta, "{} {theta}", x[4]);
+        assert!((x[0] + n2 * x[4]).abs() < 1e-9 * theta * n2);
+        let p = 1e4;
+        let x = solve(kbb, vec![p, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let theta = -p * n2 * l / (s.e * s.i2);
+        assert!(
+            (x[4] - theta).abs() < 1e-9 * theta.abs(),
+            "{} {theta}",
+            x[4]
+        );
+        let u = p * l / (s.e * s.a) - n2 * theta;
+        assert!((x[0] - u).abs() < 1e-9 * u);
+        // The mass sits at the neutral axis: twist inertia gains m n2² and couples with w.
+        let mm = beam_mass_local(2.7, 0.4, l, false)
+            .congruence(&neutral_axis_transform([[0.0, n2], [0.0, n2]], true));
+        assert!((mm.get(3, 3) - 0.5 * l * (0.4 + 2.7 * n2 * n2)).abs() < 1e-12);
+        assert!((mm.get(1, 3) + 0.5 * l * 2.7 * n2).abs() < 1e-12);
+        assert!((mm.get(0, 0) - 0.5 * l * 2.7).abs() < 1e-12);
     }
 }

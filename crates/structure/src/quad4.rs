@@ -77,6 +77,22 @@ fn jacobian(
     (n, dxi, deta, j)
 }
 
+/// ∂N/∂x, ∂N/∂y at (ξ, η); None where the Jacobian is not positive.
+fn derivatives(xy: &[[f64; 2]; 4], xi: f64, eta: f64) -> Option<([f64; 4], [f64; 4])> {
+    let (_, dxi, deta, j) = jacobian(xy, xi, eta);
+    let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    if det.is_nan() || det <= 0.0 {
+        return None;
+    }
+    let mut nx = [0.0; 4];
+    let mut ny = [0.0; 4];
+    for i in 0..4 {
+        nx[i] = (j[1][1] * dxi[i] - j[0][1] * deta[i]) / det;
+        ny[i] = (-j[1][0] * dxi[i] + j[0][0] * deta[i]) / det;
+    }
+    Some((nx, ny))
+}
+
 /// The plane-stress matrix of an isotropic material, times `scale` (t for membranes, 12I/T³·t³/12 for bending).
 pub(crate) fn plane_stress(e: f64, nu: f64, scale: f64) -> [[f64; 3]; 3] {
     let c = scale * e / (1.0 - nu * nu);
@@ -162,6 +178,10 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
         (None, Some((e, nu, f))) => Some(1e4 * e * f / (2.0 * (1.0 + nu))),
         (None, None) => None,
     };
+    let shear_centre = {
+        let (nx, ny) = derivatives(xy, 0.0, 0.0)?;
+        membrane_b::<24>(&nx, &ny)
+    };
     for &gx in &[-GAUSS, GAUSS] {
         for &gy in &[-GAUSS, GAUSS] {
             let (_, dxi, deta, j) = jacobian(xy, gx, gy);
@@ -182,12 +202,11 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
             }
             area += det;
             if let Some((e, nu)) = s.membrane {
-                add_btdb(
-                    &mut k,
-                    &membrane_b::<24>(&nx, &ny),
-                    &plane_stress(e, nu, s.t),
-                    det,
-                );
+                // In-plane shear taken at the centre (selective reduced integration), which frees
+                // the bilinear membrane of parasitic shear in in-plane bending (MacNeal 1978).
+                let mut b = membrane_b::<24>(&nx, &ny);
+                b[2] = shear_centre[2];
+                add_btdb(&mut k, &b, &plane_stress(e, nu, s.t), det);
             }
             if let Some((e, nu, f)) = s.bending {
                 // κ = (βx,x, βy,y, βx,y + βy,x), βx = θy, βy = −θx.
@@ -242,17 +261,15 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
     Some((k, area))
 }
 
-/// Mass (24×24, local DOFs): lumped (a quarter of the mass at each node) or coupled (the consistent
-/// ∫ m N_i N_j dA in each translation).
+/// Mass (24×24, local DOFs): lumped (∫ m N_i dA at node i, a quarter of the mass for a
+/// parallelogram) or coupled (the consistent ∫ m N_i N_j dA in each translation).
 pub fn quad4_mass(xy: &[[f64; 2]; 4], m_area: f64, coupled: bool) -> Dense {
     let mut mm = Dense::zeros(24);
-    let mut area = 0.0;
     let mut nn = [[0.0; 4]; 4];
     for &gx in &[-GAUSS, GAUSS] {
         for &gy in &[-GAUSS, GAUSS] {
             let (n, _, _, j) = jacobian(xy, gx, gy);
             let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            area += det;
             for a in 0..4 {
                 for b in 0..4 {
                     nn[a][b] += n[a] * n[b] * det;
@@ -267,7 +284,10 @@ pub fn quad4_mass(xy: &[[f64; 2]; 4], m_area: f64, coupled: bool) -> Dense {
                     mm.add(a * 6 + c, b * 6 + c, m_area * nn[a][b]);
                 }
             } else {
-                mm.add(a * 6 + c, a * 6 + c, 0.25 * m_area * area);
+                // Lumped: the rows of the consistent matrix summed, ∫ m N_a dA, which keeps the
+                // first moments of the element mass exact for any quadrilateral.
+                let row: f64 = nn[a].iter().sum();
+                mm.add(a * 6 + c, a * 6 + c, m_area * row);
             }
         }
     }
@@ -330,5 +350,81 @@ mod tests {
             .map(|(a, b)| m.get(a * 6, b * 6))
             .sum();
         assert!((total - 27.0 * area).abs() < 1e-9);
+    }
+
+    #[test]
+    fn lumped_mass_keeps_the_first_moments_of_a_trapezoid() {
+        let xy = [[0.0, 0.0], [3.0, 0.0], [2.0, 1.0], [0.0, 1.0]];
+        let m = quad4_mass(&xy, 2.0, false);
+        // Width 3 − y at height y: A = 2.5, ∫ x dA = ∫ (3 − y)²/2 dy, ∫ y dA = ∫ y (3 − y) dy.
+        let area = 2.5;
+        let cx = (9.0 - 3.0 + 1.0 / 3.0) / 2.0 / area;
+        let cy = (1.5 - 1.0 / 3.0) / area;
+        let nodal: Vec<f64> = (0..4).map(|a| m.get(a * 6, a * 6)).collect();
+        let total: f64 = nodal.iter().sum();
+        let mx: f64 = (0..4).map(|a| nodal[a] * xy[a][0]).sum();
+        let my: f64 = (0..4).map(|a| nodal[a] * xy[a][1]).sum();
+        assert!((total - 2.0 * area).abs() < 1e-12);
+        assert!((mx - 2.0 * area * cx).abs() < 1e-12, "{mx}");
+        assert!((my - 2.0 * area * cy).abs() < 1e-12, "{my}");
+    }
+
+    #[test]
+    fn membrane_bends_in_plane_without_parasitic_shear() {
+        // A cantilever strip of 8 × 1 membrane elements (length 8, depth 1, thickness 0.1)
+        // under a tip couple: the exact tip rotation is M L / (E I) with I = t h³ / 12 (a fully
+        // integrated bilinear membrane gives two thirds of it on these square elements).
+        let (nx, e, t) = (8, 1e7, 0.1);
+        let sec = ShellSection {
+            t,
+            membrane: Some((e, 0.0)),
+            bending: None,
+            shear: None,
+            mass_per_area: 0.0,
+        };
+        let node = |i: usize, j: usize| j * (nx + 1) + i;
+        // Per node: u, v and the drilling rotation θz.
+        let ndof = 3 * 2 * (nx + 1);
+        let local = [0, 1, 5];
+        let mut kg = vec![vec![0.0; ndof]; ndof];
+        for i in 0..nx {
+            let nodes = [node(i, 0), node(i + 1, 0), node(i + 1, 1), node(i, 1)];
+            let x0 = i as f64 + 0.5;
+            let xy = nodes.map(|n| [(n % (nx + 1)) as f64 - x0, (n / (nx + 1)) as f64 - 0.5]);
+            let (k, _) = quad4_stiffness(&xy, &sec).unwrap();
+            for (a, &na) in nodes.iter().enumerate() {
+                for (b, &nb) in nodes.iter().enumerate() {
+                    for (c, &lc) in local.iter().enumerate() {
+                        for (d, &ld) in local.iter().enumerate() {
+                            kg[3 * na + c][3 * nb + d] += k.get(a * 6 + lc, b * 6 + ld);
+                        }
+                    }
+                }
+            }
+        }
+        // Clamp x = 0; a couple of axial forces ±F at the tip nodes (M = F · h).
+        let free: Vec<usize> = (0..ndof).filter(|&d| (d / 3) % (nx + 1) != 0).collect();
+        let f_tip = 1.0;
+        let mut f = vec![0.0; free.len()];
+        for (r, &d) in free.iter().enumerate() {
+            if d == 3 * node(nx, 0) {
+                f[r] = f_tip;
+            }
+            if d == 3 * node(nx, 1) {
+                f[r] = -f_tip;
+            }
+        }
+        let a: Vec<Vec<f64>> = free
+            .iter()
+            .map(|&i| free.iter().map(|&j| kg[i][j]).collect())
+            .collect();
+        let x = crate::elements::tests_solve(a, f);
+        let u = |n: usize| x[free.iter().position(|&d| d == 3 * n).unwrap()];
+        let theta = (u(node(nx, 0)) - u(node(nx, 1))) / 1.0;
+        let exact = f_tip * 1.0 * nx as f64 / (e * t / 12.0);
+        assert!(
+            (theta - exact).abs() < 1e-4 * exact,
+            "tip rotation {theta}, beam theory {exact}"
+        );
     }
 }

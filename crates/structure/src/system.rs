@@ -3,8 +3,8 @@
 //! to the free set (the a-set) on which the eigenproblem is solved.
 
 use crate::elements::{
-    beam_frame, beam_mass_local, beam_stiffness_local, beam_transform, grid_to_point, point_mass,
-    tensor_to_basic, vector_to_basic, BeamSection, Dense,
+    beam_frame, beam_mass_local, beam_stiffness_local, beam_transform, grid_to_point,
+    neutral_axis_transform, point_mass, tensor_to_basic, vector_to_basic, BeamSection, Dense,
 };
 use aeroflutter_bulk::cards::*;
 use aeroflutter_bulk::spec::{Dofs, Orientation};
@@ -169,6 +169,7 @@ impl<'a> Builder<'a> {
         section: BeamSection,
         i_polar: f64,
         vector_in_basic: bool,
+        neutral: [[f64; 2]; 2],
     ) {
         let (ga, gb) = (self.model.grid(ends[0]), self.model.grid(ends[1]));
         let (Some(ga), Some(gb)) = (ga, gb) else {
@@ -196,8 +197,18 @@ impl<'a> Builder<'a> {
             return;
         };
         let a = beam_transform(&frame, [&ga.cd_axes, &gb.cd_axes], [wa, wb]);
-        let k = beam_stiffness_local(&section, l).congruence(&a);
-        let m = beam_mass_local(section.mass_per_length, i_polar, l, self.coupled).congruence(&a);
+        let mut k = beam_stiffness_local(&section, l);
+        if neutral != [[0.0; 2]; 2] {
+            // Axial force and bending act at the neutral axis, shear and torsion at the shear centre.
+            k = k.congruence(&neutral_axis_transform(neutral, false));
+        }
+        let k = k.congruence(&a);
+        let mut m = beam_mass_local(section.mass_per_length, i_polar, l, self.coupled);
+        if neutral != [[0.0; 2]; 2] {
+            // The section's mass sits at its centroid, the neutral axis, rigidly offset.
+            m = m.congruence(&neutral_axis_transform(neutral, true));
+        }
+        let m = m.congruence(&a);
         self.scatter(&ends, &k, false);
         self.scatter(&ends, &m, true);
     }
@@ -282,6 +293,7 @@ impl<'a> Builder<'a> {
                 section,
                 0.0,
                 offt[0] == b'B',
+                [[0.0; 2]; 2],
             );
         }
         let beamor = b.beamors.first().map(|o| &o.card);
@@ -326,12 +338,9 @@ impl<'a> Builder<'a> {
             let uniform = p.stations.iter().all(|s| {
                 (s.a, s.i1, s.i2, s.i12, s.j, s.nsm) == (sa.a, sa.i1, sa.i2, sa.i12, sa.j, sa.nsm)
             });
-            let plain = [
-                p.n1a, p.n2a, p.n1b, p.n2b, p.m1a, p.m2a, p.m1b, p.m2b, p.cw_a, p.cw_b, p.nsi_a,
-                p.nsi_b,
-            ]
-            .iter()
-            .all(|x| *x == 0.0);
+            let plain = [p.m1a, p.m2a, p.m1b, p.m2b, p.cw_a, p.cw_b, p.nsi_a, p.nsi_b]
+                .iter()
+                .all(|x| *x == 0.0);
             if !uniform || !plain || sa.i12 != 0.0 || sb.i12 != 0.0 {
                 self.err(
                     e.loc,
@@ -367,6 +376,7 @@ impl<'a> Builder<'a> {
                 section,
                 i_polar,
                 basic_vector,
+                [[p.n1a, p.n2a], [p.n1b, p.n2b]],
             );
         }
     }

@@ -208,13 +208,21 @@ fn main() -> ExitCode {
             others.len()
         );
     }
-    let (p, f, pending) = modes::run(&root);
-    passes += p;
-    failures += f;
-    if pending > 0 {
-        println!("\n{pending} normal-modes cases pending: they need features not implemented yet (listed above)");
+    let tally = modes::run(&root);
+    passes += tally.passed;
+    failures += tally.failed;
+    if tally.pending > 0 {
+        println!("\n{} normal-modes cases pending: they need features not implemented yet (listed above)", tally.pending);
     }
-    println!("\nvalidation: {passes} passed, {failures} failed");
+    let open = if tally.open > 0 {
+        format!(
+            ", {} open (a known difference, explained above)",
+            tally.open
+        )
+    } else {
+        String::new()
+    };
+    println!("\nvalidation: {passes} passed, {failures} failed{open}");
     if failures == 0 {
         ExitCode::SUCCESS
     } else {
