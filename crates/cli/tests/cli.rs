@@ -48,9 +48,17 @@ fn run_writes_the_eigenvalue_table_json_and_vtu() {
     assert_eq!(code, 0, "{out}{err}");
     let f06 = std::fs::read_to_string(dir.join("goland_modes.f06")).unwrap();
     assert!(f06.contains("R E A L   E I G E N V A L U E S"));
+    assert!(f06.contains("G R I D   P O I N T   W E I G H T   G E N E R A T O R"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("goland_modes.json")).unwrap())
             .unwrap();
+    // PARAM GRDPNT 0: 35.71 kg/m over the 6.096 m span, its centre at mid-span on the CG axis.
+    let w = &json["grid_point_weight"];
+    let mass = w["mass"][2].as_f64().unwrap();
+    assert!((mass - 35.71 * 6.096).abs() < 1e-3 * mass, "{mass}");
+    let cg = w["cg"][2].as_array().unwrap();
+    assert!((cg[0].as_f64().unwrap() - 0.18288).abs() < 1e-9);
+    assert!((cg[1].as_f64().unwrap() - 3.048).abs() < 1e-9);
     let modes = json["subcases"][0]["modes"].as_array().unwrap();
     assert_eq!(modes.len(), 6);
     // First bending of the Goland wing: 7.66 Hz for the continuous beam; this 10-element stick model is within 1%.

@@ -2,6 +2,7 @@
 
 use aeroflutter_bulk::{Deck, Subcase};
 use aeroflutter_model::Model;
+use aeroflutter_structure::weight::GridPointWeight;
 use aeroflutter_structure::NormalModes;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -52,7 +53,74 @@ pub fn f06_real_eigenvalues(out: &mut String, sub: &Subcase, modes: &NormalModes
     }
 }
 
-/// The F06 of a normal-modes run: the eigenvalue table of each subcase, with the AUTOSPC summary.
+/// `1PE13.6` with zero written as Nastran writes it in matrices, `0.000000E+00`.
+fn e13(x: f64) -> String {
+    if x == 0.0 {
+        "0.000000E+00".into()
+    } else {
+        fortran_e(x, 6)
+    }
+}
+
+/// The `O U T P U T   F R O M   G R I D   P O I N T   W E I G H T   G E N E R A T O R` block.
+pub fn f06_grid_point_weight(out: &mut String, w: &GridPointWeight) {
+    let rows3 = |out: &mut String, m: &[[f64; 3]; 3]| {
+        for r in m {
+            let cells: String = r.iter().map(|v| format!("{:>14}", e13(*v))).collect();
+            let _ = writeln!(out, "{:43}*{cells} *", "");
+        }
+    };
+    let _ = writeln!(
+        out,
+        "{:27}O U T P U T   F R O M   G R I D   P O I N T   W E I G H T   G E N E R A T O R",
+        ""
+    );
+    let _ = writeln!(out, "0{:53}REFERENCE POINT ={:>9}", "", w.reference);
+    let _ = writeln!(out, "{:64}M O", "");
+    for r in &w.mo {
+        let cells: String = r.iter().map(|v| format!("{:>14}", e13(*v))).collect();
+        let _ = writeln!(out, "{:22}*{cells} *", "");
+    }
+    let _ = writeln!(out, "{:65}S", "");
+    rows3(out, &w.s);
+    let _ = writeln!(out, "{:31}DIRECTION", "");
+    let _ = writeln!(
+        out,
+        "{:26}MASS AXIS SYSTEM (S)     MASS              X-C.G.        Y-C.G.        Z-C.G.",
+        ""
+    );
+    for (d, name) in ["X", "Y", "Z"].iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:34}{name}{:>24}{:>18}{:>14}{:>14}",
+            "",
+            e13(w.mass[d]),
+            e13(w.cg[d][0]),
+            e13(w.cg[d][1]),
+            e13(w.cg[d][2])
+        );
+    }
+    let _ = writeln!(out, "{:64}I(S)", "");
+    rows3(out, &w.i_s);
+    let _ = writeln!(out, "{:64}I(Q)", "");
+    for i in 0..3 {
+        let cells: String = (0..3)
+            .map(|j| {
+                if i == j {
+                    format!("{:>14}", e13(w.i_q[i]))
+                } else {
+                    " ".repeat(14)
+                }
+            })
+            .collect();
+        let _ = writeln!(out, "{:43}*{cells} *", "");
+    }
+    let _ = writeln!(out, "{:65}Q", "");
+    rows3(out, &w.q);
+}
+
+/// The F06 of a normal-modes run: the grid point weight table (PARAM GRDPNT) and the eigenvalue
+/// table of each subcase, with the AUTOSPC summary.
 pub fn f06_normal_modes(deck: &Deck, results: &[(Subcase, NormalModes)]) -> String {
     let mut out = String::new();
     let _ = writeln!(
@@ -61,6 +129,9 @@ pub fn f06_normal_modes(deck: &Deck, results: &[(Subcase, NormalModes)]) -> Stri
         env!("CARGO_PKG_VERSION"),
         deck.files[0]
     );
+    if let Some(w) = results.first().and_then(|(_, m)| m.weight.as_ref()) {
+        f06_grid_point_weight(&mut out, w);
+    }
     for (sub, modes) in results {
         if !modes.autospc.is_empty() {
             heading(&mut out, sub);
@@ -99,6 +170,9 @@ struct JsonSubcase {
 struct JsonRun {
     deck: String,
     sol: u32,
+    /// PARAM GRDPNT's grid point weight table, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    grid_point_weight: Option<GridPointWeight>,
     subcases: Vec<JsonSubcase>,
 }
 
@@ -107,6 +181,7 @@ pub fn json_normal_modes(deck: &Deck, results: &[(Subcase, NormalModes)]) -> Str
     let run = JsonRun {
         deck: deck.files[0].clone(),
         sol: 103,
+        grid_point_weight: results.first().and_then(|(_, m)| m.weight.clone()),
         subcases: results
             .iter()
             .map(|(s, m)| JsonSubcase {

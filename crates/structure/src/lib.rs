@@ -26,6 +26,7 @@ pub mod lanczos;
 pub mod quad4;
 pub mod system;
 pub mod tria3;
+pub mod weight;
 
 use aeroflutter_bulk::{CaseRequests, Deck, Diagnostic};
 use aeroflutter_model::Model;
@@ -64,6 +65,8 @@ pub struct NormalModes {
     pub method: String,
     pub normalization: String,
     pub warnings: Vec<Diagnostic>,
+    /// The grid point weight generator's output, when PARAM GRDPNT asks for it.
+    pub weight: Option<weight::GridPointWeight>,
 }
 
 /// The real eigenvalue request of a subcase: range (cycles per unit time), count and normalization.
@@ -305,6 +308,31 @@ pub fn normal_modes_with_progress(
             shape,
         });
     }
+    let mut warnings = system.warnings.clone();
+    let weight = match deck
+        .bulk
+        .params
+        .iter()
+        .rev()
+        .find(|p| p.card.name == "GRDPNT")
+    {
+        Some(p) => match p.card.int() {
+            Some(g) if g >= 0 => {
+                let w = weight::grid_point_weight(&system, model, g as i32);
+                if w.is_none() {
+                    warnings.push(Diagnostic::warning(
+                        deck.file(p.loc),
+                        p.loc.line,
+                        "PARAM",
+                        format!("GRDPNT = {g}: no such grid; the grid point weight table is not printed"),
+                    ));
+                }
+                w
+            }
+            _ => None,
+        },
+        None => None,
+    };
     Ok(NormalModes {
         grid_ids: system.grid_ids.clone(),
         modes,
@@ -312,6 +340,7 @@ pub fn normal_modes_with_progress(
         autospc: system.autospc.clone(),
         method: req.label,
         normalization: req.norm,
-        warnings: system.warnings.clone(),
+        warnings,
+        weight,
     })
 }

@@ -82,6 +82,8 @@ pub struct System {
     /// DOFs removed by AUTOSPC: (grid, component).
     pub autospc: Vec<(i32, u8)>,
     pub warnings: Vec<Diagnostic>,
+    /// PARAM WTMASS, already applied to `m_gg`.
+    pub wtmass: f64,
 }
 
 /// Whether a bar or beam releases any end component (PA/PB).
@@ -1187,6 +1189,7 @@ impl System {
             n_a,
             autospc,
             warnings,
+            wtmass: b.wtmass,
         })
     }
 

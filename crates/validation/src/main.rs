@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 mod modes;
+mod weight;
 
 /// Card counts of each deck by an independent reader (tools/reference_counts.py).
 const REFERENCE_COUNTS: &str = include_str!("../data/bulk_counts.json");
@@ -208,6 +209,9 @@ fn main() -> ExitCode {
             others.len()
         );
     }
+    let (p, f) = weight::run(&root);
+    passes += p;
+    failures += f;
     let tally = modes::run(&root);
     passes += tally.passed;
     failures += tally.failed;

@@ -70,7 +70,7 @@ pub const CASES: &[Case] = &[
         reference: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.DIGEST.txt",
         pending: None,
         first: Some(10),
-        open: Some("bending modes 1, 2, 4, 5, 7 agree within 0.14% and the mass matrix of the grid point weight generator to 7 digits, but torsion mode 3 is 0.6% and the trailing-edge mode 8 5.9% stiff: the element formulation that makes the difference (shell drilling and transverse shear, CBEAM neutral-axis offsets) is not found yet"),
+        open: Some("bending modes 1, 2, 4, 5, 7 agree within 0.14% and the rigid-body mass matrix agrees with Nastran's grid point weight generator to 2e-7 (above), but torsion mode 3 is 0.6% and the trailing-edge mode 8 5.9% stiff: the element formulation that makes the difference (shell drilling and transverse shear, CBEAM neutral-axis offsets) is not found yet"),
     },
 ];
 
