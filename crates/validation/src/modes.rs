@@ -70,7 +70,7 @@ pub const CASES: &[Case] = &[
         reference: "nastran/pazy_aepw3/04_TipMass0_3DAero/sol145.DIGEST.txt",
         pending: None,
         first: Some(10),
-        open: Some("bending modes 1, 2, 4, 5, 7 agree within 0.14% and the rigid-body mass matrix agrees with Nastran's grid point weight generator to 2e-7 (above), but torsion mode 3 is 0.6% and the trailing-edge mode 8 5.9% stiff: the element formulation that makes the difference (shell drilling and transverse shear, CBEAM neutral-axis offsets) is not found yet"),
+        open: Some("bending modes 1, 2, 4, 5, 7 agree within 0.14% and the rigid-body mass with Nastran's grid point weight generator to 2e-7 (above); torsion modes 3, 9, 10 are 0.6% stiff, as is a free plate strip meshed like this spar (12 MITC4 elements across) against Mindlin theory, J = bt³/3·(1 − 0.63 t/b): the torsion edge zone is not resolved at this mesh; the trailing-edge mode 8 (skin membrane 41% and nylon 53% of its strain energy) is 5.9% stiff, cause not found"),
     },
 ];
 
