@@ -5,18 +5,58 @@
 use crate::elements::Dense;
 use aeroflutter_model::coord::{cross, dot, norm, sub, Vec3};
 
-/// Section of an isotropic PSHELL (MAT1 materials).
+/// The stiffness of a shell section in the element axes (per unit area of the reference plane):
+/// N = A ε + B κ, M = B ε + D κ, Q = H γ (classical laminate notation).
 #[derive(Debug, Clone, Copy)]
 pub struct ShellSection {
     pub t: f64,
-    /// Membrane: E, ν of MID1 (None: no membrane stiffness).
-    pub membrane: Option<(f64, f64)>,
-    /// Bending: E, ν of MID2 and the factor 12I/T³ (None: no bending stiffness).
-    pub bending: Option<(f64, f64, f64)>,
-    /// Transverse shear: G of MID3 times TS/T (None with bending: thin plate, shear made stiff).
-    pub shear: Option<f64>,
+    /// Membrane stiffness A (None: no membrane).
+    pub a: Option<[[f64; 3]; 3]>,
+    /// Membrane–bending coupling B (None: zero).
+    pub b: Option<[[f64; 3]; 3]>,
+    /// Bending stiffness D (None: no bending).
+    pub d: Option<[[f64; 3]; 3]>,
+    /// Transverse shear stiffness H over (γxz, γyz) (None with bending: a thin plate, shear made stiff).
+    pub shear: Option<[[f64; 2]; 2]>,
+    /// E·t of the membrane (or bending) material: the scale of the drilling penalty.
+    pub drill_et: f64,
     /// Mass per unit area: ρt + NSM (before WTMASS).
     pub mass_per_area: f64,
+}
+
+impl ShellSection {
+    /// A homogeneous isotropic section: membrane (E, ν), bending (E, ν, 12I/T³), transverse
+    /// shear modulus G·TS/T.
+    pub fn isotropic(
+        t: f64,
+        membrane: Option<(f64, f64)>,
+        bending: Option<(f64, f64, f64)>,
+        shear: Option<f64>,
+        mass_per_area: f64,
+    ) -> ShellSection {
+        ShellSection {
+            t,
+            a: membrane.map(|(e, nu)| plane_stress(e, nu, t)),
+            b: None,
+            d: bending.map(|(e, nu, f)| plane_stress(e, nu, f * t.powi(3) / 12.0)),
+            shear: shear.map(|g| [[g * t, 0.0], [0.0, g * t]]),
+            drill_et: membrane.or(bending.map(|(e, nu, _)| (e, nu))).map_or(0.0, |m| m.0) * t,
+            mass_per_area,
+        }
+    }
+
+    /// H, or for a thin plate a transverse shear stiffness far above bending: 10⁴ times the
+    /// twisting stiffness 12·D66/t² (MITC4 does not lock).
+    pub(crate) fn shear_or_stiff(&self) -> Option<[[f64; 2]; 2]> {
+        match (self.shear, self.d) {
+            (Some(h), _) => Some(h),
+            (None, Some(d)) => {
+                let h = 1e4 * 12.0 * d[2][2] / (self.t * self.t);
+                Some([[h, 0.0], [0.0, h]])
+            }
+            (None, None) => None,
+        }
+    }
 }
 
 const NODES: [(f64, f64); 4] = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];
@@ -133,6 +173,34 @@ pub(crate) fn membrane_b<const N: usize>(nx: &[f64], ny: &[f64]) -> [[f64; N]; 3
     b
 }
 
+/// k += w (Bmᵀ C Bk + Bkᵀ Cᵀ Bm): the membrane–bending coupling C between the strain rows `bm`
+/// and the curvature rows `bk`.
+pub(crate) fn add_coupling<const N: usize>(
+    k: &mut Dense,
+    bm: &[[f64; N]; 3],
+    c: &[[f64; 3]; 3],
+    bk: &[[f64; N]; 3],
+    w: f64,
+) {
+    // cbk = C Bk (3 × N).
+    let mut cbk = [[0.0; N]; 3];
+    for r in 0..3 {
+        for q in 0..N {
+            cbk[r][q] = (0..3).map(|m| c[r][m] * bk[m][q]).sum();
+        }
+    }
+    for p in 0..N {
+        for q in 0..N {
+            let v: f64 = (0..3)
+                .map(|r| bm[r][p] * cbk[r][q] + bm[r][q] * cbk[r][p])
+                .sum();
+            if v != 0.0 {
+                k.add(p, q, v * w);
+            }
+        }
+    }
+}
+
 /// Drilling: each node's θz tied with the penalty `kd` to the membrane rotation ω = ½(v,x − u,y)
 /// (shape-function derivatives at the centre), so that rigid rotations about the normal cost nothing.
 pub(crate) fn add_drilling(k: &mut Dense, nx: &[f64], ny: &[f64], kd: f64) {
@@ -172,12 +240,7 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
     };
     let (ea, ec) = (tying(0.0, -1.0, true), tying(0.0, 1.0, true));
     let (eb, ed) = (tying(-1.0, 0.0, false), tying(1.0, 0.0, false));
-    let shear_g = match (s.shear, s.bending) {
-        (Some(g), _) => Some(g),
-        // Thin plate: a transverse shear stiffness far above bending (MITC4 does not lock).
-        (None, Some((e, nu, f))) => Some(1e4 * e * f / (2.0 * (1.0 + nu))),
-        (None, None) => None,
-    };
+    let shear_h = s.shear_or_stiff();
     let shear_centre = {
         let (nx, ny) = derivatives(xy, 0.0, 0.0)?;
         membrane_b::<24>(&nx, &ny)
@@ -201,30 +264,28 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
                 ny[i] = inv[1][0] * dxi[i] + inv[1][1] * deta[i];
             }
             area += det;
-            if let Some((e, nu)) = s.membrane {
-                // In-plane shear taken at the centre (selective reduced integration), which frees
-                // the bilinear membrane of parasitic shear in in-plane bending (MacNeal 1978).
-                let mut b = membrane_b::<24>(&nx, &ny);
-                b[2] = shear_centre[2];
-                add_btdb(&mut k, &b, &plane_stress(e, nu, s.t), det);
+            // In-plane shear taken at the centre (selective reduced integration), which frees
+            // the bilinear membrane of parasitic shear in in-plane bending (MacNeal 1978).
+            let mut bm = membrane_b::<24>(&nx, &ny);
+            bm[2] = shear_centre[2];
+            // κ = (βx,x, βy,y, βx,y + βy,x), βx = θy, βy = −θx.
+            let mut bk = [[0.0; 24]; 3];
+            for i in 0..4 {
+                bk[0][d(i, 4)] = nx[i];
+                bk[1][d(i, 3)] = -ny[i];
+                bk[2][d(i, 4)] = ny[i];
+                bk[2][d(i, 3)] = -nx[i];
             }
-            if let Some((e, nu, f)) = s.bending {
-                // κ = (βx,x, βy,y, βx,y + βy,x), βx = θy, βy = −θx.
-                let mut b = [[0.0; 24]; 3];
-                for i in 0..4 {
-                    b[0][d(i, 4)] = nx[i];
-                    b[1][d(i, 3)] = -ny[i];
-                    b[2][d(i, 4)] = ny[i];
-                    b[2][d(i, 3)] = -nx[i];
-                }
-                add_btdb(
-                    &mut k,
-                    &b,
-                    &plane_stress(e, nu, f * s.t.powi(3) / 12.0),
-                    det,
-                );
+            if let Some(a) = &s.a {
+                add_btdb(&mut k, &bm, a, det);
             }
-            if let Some(g) = shear_g {
+            if let Some(dm) = &s.d {
+                add_btdb(&mut k, &bk, dm, det);
+            }
+            if let Some(b) = &s.b {
+                add_coupling(&mut k, &bm, b, &bk, det);
+            }
+            if let Some(h) = shear_h {
                 // Interpolated covariant strains, then γ = J⁻¹ e.
                 let mut e = [[0.0; 24]; 2];
                 for p in 0..24 {
@@ -236,14 +297,13 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
                     b[0][p] = inv[0][0] * e[0][p] + inv[0][1] * e[1][p];
                     b[1][p] = inv[1][0] * e[0][p] + inv[1][1] * e[1][p];
                 }
-                let gt = g * s.t;
-                let dm = [[gt, 0.0, 0.0], [0.0, gt, 0.0], [0.0, 0.0, 0.0]];
+                let dm = [[h[0][0], h[0][1], 0.0], [h[1][0], h[1][1], 0.0], [0.0; 3]];
                 add_btdb(&mut k, &b[..2], &dm, det);
             }
         }
     }
     // Drilling, with a small penalty.
-    if let Some((e, _)) = s.membrane.or(s.bending.map(|(e, nu, _)| (e, nu))) {
+    if s.drill_et > 0.0 {
         let (_, dxi, deta, j) = jacobian(xy, 0.0, 0.0);
         let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
         let inv = [
@@ -256,7 +316,7 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
         let ny: Vec<f64> = (0..4)
             .map(|m| inv[1][0] * dxi[m] + inv[1][1] * deta[m])
             .collect();
-        add_drilling(&mut k, &nx, &ny, 1e-6 * e * s.t * area);
+        add_drilling(&mut k, &nx, &ny, 1e-6 * s.drill_et * area);
     }
     Some((k, area))
 }
@@ -299,13 +359,13 @@ mod tests {
     use super::*;
 
     fn section() -> ShellSection {
-        ShellSection {
-            t: 0.01,
-            membrane: Some((7e10, 0.3)),
-            bending: Some((7e10, 0.3, 1.0)),
-            shear: Some(0.833333 * 7e10 / 2.6),
-            mass_per_area: 27.0,
-        }
+        ShellSection::isotropic(
+            0.01,
+            Some((7e10, 0.3)),
+            Some((7e10, 0.3, 1.0)),
+            Some(0.833333 * 7e10 / 2.6),
+            27.0,
+        )
     }
 
     #[test]
@@ -375,13 +435,7 @@ mod tests {
         // under a tip couple: the exact tip rotation is M L / (E I) with I = t h³ / 12 (a fully
         // integrated bilinear membrane gives two thirds of it on these square elements).
         let (nx, e, t) = (8, 1e7, 0.1);
-        let sec = ShellSection {
-            t,
-            membrane: Some((e, 0.0)),
-            bending: None,
-            shear: None,
-            mass_per_area: 0.0,
-        };
+        let sec = ShellSection::isotropic(t, Some((e, 0.0)), None, None, 0.0);
         let node = |i: usize, j: usize| j * (nx + 1) + i;
         // Per node: u, v and the drilling rotation θz.
         let ndof = 3 * 2 * (nx + 1);

@@ -621,13 +621,13 @@ impl<'a> Builder<'a> {
             let ok = |x: Option<Result<(f64, f64, f64, f64), i32>>| x.and_then(Result::ok);
             let (m1, m2, m3) = (ok(m1), ok(m2), ok(m3));
             let rho = m1.or(m2).map_or(0.0, |m| m.3);
-            let section = crate::quad4::ShellSection {
+            let section = crate::quad4::ShellSection::isotropic(
                 t,
-                membrane: m1.map(|m| (m.0, m.2)),
-                bending: m2.map(|m| (m.0, m.2, p.bmir)),
-                shear: m3.map(|m| m.1 * p.tst),
-                mass_per_area: rho * t + p.nsm,
-            };
+                m1.map(|m| (m.0, m.2)),
+                m2.map(|m| (m.0, m.2, p.bmir)),
+                m3.map(|m| m.1 * p.tst),
+                rho * t + p.nsm,
+            );
             let grids = &e.g;
             let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
                 grids.iter().map(|&g| self.model.grid(g)).collect();

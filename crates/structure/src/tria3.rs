@@ -3,7 +3,7 @@
 //! drilling penalty of the quadrilateral. Local DOFs per node: u, v, w, θx, θy, θz in the element frame.
 
 use crate::elements::Dense;
-use crate::quad4::{add_btdb, add_drilling, membrane_b, plane_stress, ShellSection};
+use crate::quad4::{add_btdb, add_coupling, add_drilling, membrane_b, ShellSection};
 use aeroflutter_model::coord::{cross, dot, norm, sub, Vec3};
 
 /// The element frame (x along edge 1-2, z the normal) and the nodes' coordinates in it.
@@ -116,16 +116,11 @@ pub fn tria3_stiffness(xy: &[[f64; 2]; 3], s: &ShellSection) -> Option<(Dense, f
         .collect();
     let d = |node: usize, comp: usize| node * 6 + comp;
     let mut k = Dense::zeros(18);
-    if let Some((e, nu)) = s.membrane {
-        add_btdb(
-            &mut k,
-            &membrane_b::<18>(&nx, &ny),
-            &plane_stress(e, nu, s.t),
-            area,
-        );
+    let bm = membrane_b::<18>(&nx, &ny);
+    if let Some(a) = &s.a {
+        add_btdb(&mut k, &bm, a, area);
     }
-    if let Some((e, nu, f)) = s.bending {
-        let db = plane_stress(e, nu, f * s.t.powi(3) / 12.0);
+    if s.d.is_some() || s.b.is_some() {
         for &(xi, eta) in &[
             (1.0 / 6.0, 1.0 / 6.0),
             (2.0 / 3.0, 1.0 / 6.0),
@@ -141,11 +136,16 @@ pub fn tria3_stiffness(xy: &[[f64; 2]; 3], s: &ShellSection) -> Option<(Dense, f
                     }
                 }
             }
-            add_btdb(&mut k, &b, &db, area / 3.0);
+            if let Some(db) = &s.d {
+                add_btdb(&mut k, &b, db, area / 3.0);
+            }
+            if let Some(c) = &s.b {
+                add_coupling(&mut k, &bm, c, &b, area / 3.0);
+            }
         }
     }
-    if let Some((e, _)) = s.membrane.or(s.bending.map(|(e, nu, _)| (e, nu))) {
-        add_drilling(&mut k, &nx, &ny, 1e-6 * e * s.t * area);
+    if s.drill_et > 0.0 {
+        add_drilling(&mut k, &nx, &ny, 1e-6 * s.drill_et * area);
     }
     Some((k, area))
 }
@@ -175,13 +175,7 @@ mod tests {
     #[test]
     fn rigid_body_motions_are_free_and_constant_curvature_is_exact() {
         let xy = [[0.0, 0.0], [1.0, 0.1], [0.3, 0.8]];
-        let s = ShellSection {
-            t: 0.01,
-            membrane: Some((7e10, 0.3)),
-            bending: Some((7e10, 0.3, 1.0)),
-            shear: None,
-            mass_per_area: 27.0,
-        };
+        let s = ShellSection::isotropic(0.01, Some((7e10, 0.3)), Some((7e10, 0.3, 1.0)), None, 27.0);
         let (k, _) = tria3_stiffness(&xy, &s).unwrap();
         let scale = k.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for m in 0..6 {
