@@ -40,7 +40,10 @@ impl ShellSection {
             b: None,
             d: bending.map(|(e, nu, f)| plane_stress(e, nu, f * t.powi(3) / 12.0)),
             shear: shear.map(|g| [[g * t, 0.0], [0.0, g * t]]),
-            drill_et: membrane.or(bending.map(|(e, nu, _)| (e, nu))).map_or(0.0, |m| m.0) * t,
+            drill_et: membrane
+                .or(bending.map(|(e, nu, _)| (e, nu)))
+                .map_or(0.0, |m| m.0)
+                * t,
             mass_per_area,
         }
     }

@@ -7,7 +7,7 @@ use crate::elements::{
     neutral_axis_transform, point_mass, tensor_to_basic, vector_to_basic, BeamSection, Dense,
 };
 use aeroflutter_bulk::cards::*;
-use aeroflutter_bulk::spec::{Dofs, Orientation};
+use aeroflutter_bulk::spec::{Dofs, MaterialAngle, Orientation};
 use aeroflutter_bulk::{CaseRequests, Deck, Diagnostic, Loc};
 use aeroflutter_model::{coord::sub, Model};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -44,6 +44,7 @@ struct ShellElem {
     zoffs: Option<f64>,
     tflag: i32,
     corners: Vec<Option<f64>>,
+    angle: MaterialAngle,
 }
 
 /// Sparse symmetric matrix as triplets (both triangles stored).
@@ -551,6 +552,7 @@ impl<'a> Builder<'a> {
             zoffs: e.zoffs,
             tflag: e.tflag,
             corners: vec![e.t1, e.t2, e.t3, e.t4],
+            angle: e.theta_mcid.clone(),
         });
         let trias = b.ctria3s.iter().map(|e| ShellElem {
             name: "CTRIA3",
@@ -561,115 +563,144 @@ impl<'a> Builder<'a> {
             zoffs: e.zoffs,
             tflag: e.tflag,
             corners: vec![e.t1, e.t2, e.t3],
+            angle: e.theta_mcid.clone(),
         });
         let elems: Vec<ShellElem> = quads.chain(trias).collect();
         for e in &elems {
             let label = format!("{} {}", e.name, e.eid);
-            let Some(p) = b.pshells.iter().find(|p| p.pid == e.pid) else {
+            let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
+                e.g.iter().map(|&g| self.model.grid(g)).collect();
+            let Some(gs) = gs else { continue };
+            let tria = gs.len() == 3;
+            let framed = if tria {
+                crate::tria3::tria_frame([gs[0].x, gs[1].x, gs[2].x])
+                    .map(|(f, xy)| (f, xy.to_vec()))
+            } else {
+                crate::quad4::quad_frame([gs[0].x, gs[1].x, gs[2].x, gs[3].x])
+                    .map(|(f, xy)| (f, xy.to_vec()))
+            };
+            let Some((frame, xy)) = framed else {
                 self.err(
                     e.loc,
                     label,
                     format!(
-                        "property {} is a PCOMP, which the modal solution does not support yet",
-                        e.pid
+                        "the {} grids do not span a {}",
+                        gs.len(),
+                        if tria { "triangle" } else { "quadrilateral" }
                     ),
                 );
                 continue;
             };
-            let zoff = e.zoffs.or(p.z1.map(|_| 0.0)).unwrap_or(0.0);
-            if zoff != 0.0 || p.mid4.is_some_and(|m| m > 0) {
-                self.err(e.loc, label, "shell offsets (ZOFFS) and membrane-bending coupling (MID4) are not supported yet");
-                continue;
-            }
-            let Some(t0) = p.t else {
-                self.err(e.loc, label, format!("PSHELL {} has no thickness T", p.pid));
-                continue;
-            };
-            let corners = &e.corners;
-            let t = if corners.iter().all(Option::is_none) || e.tflag != 0 {
-                t0
-            } else {
-                let ts: Vec<f64> = corners.iter().map(|c| c.unwrap_or(t0)).collect();
-                if ts.iter().any(|&x| (x - ts[0]).abs() > 1e-12 * ts[0].abs()) {
-                    self.err(
-                        e.loc,
-                        label,
-                        "corner thicknesses T1..T4 that differ are not supported yet",
+            // The material x-axis: THETA from the G1→G2 side, or MCID's x-axis projected on the element.
+            let theta = match &e.angle {
+                MaterialAngle::Theta(deg) => deg.to_radians(),
+                MaterialAngle::Mcid(cid) => {
+                    let Some(cs) = self.model.coords.get(cid) else {
+                        continue;
+                    };
+                    let n = gs.len() as f64;
+                    let c = [0, 1, 2].map(|k| gs.iter().map(|g| g.x[k]).sum::<f64>() / n);
+                    let x = cs.axes_at(c)[0];
+                    let (px, py) = (
+                        aeroflutter_model::coord::dot(x, frame[0]),
+                        aeroflutter_model::coord::dot(x, frame[1]),
                     );
-                    continue;
-                }
-                ts[0]
-            };
-            let mat = |m: Option<i32>| -> Option<Result<(f64, f64, f64, f64), i32>> {
-                let m = m.filter(|&m| m > 0)?;
-                Some(match self.deck.bulk.mat1s.iter().find(|x| x.mid == m) {
-                    Some(x) => {
-                        let (e, g, nu) = x.moduli();
-                        Ok((e, g, nu, x.rho))
+                    if px.hypot(py) < 1e-6 {
+                        self.err(e.loc, label, format!("MCID {cid}: its x-axis is normal to the element, so it gives no material direction"));
+                        continue;
                     }
-                    None => Err(m),
-                })
+                    py.atan2(px)
+                }
             };
-            let (m1, m2, m3) = (mat(p.mid1), mat(p.mid2), mat(p.mid3));
-            if let Some(m) = [m1, m2, m3].iter().find_map(|x| match x {
-                Some(Err(m)) => Some(*m),
-                _ => None,
-            }) {
-                self.err(e.loc, label, format!("material {m} of PSHELL {} is not a MAT1; MAT2/MAT8 shells are not supported yet", p.pid));
-                continue;
-            }
-            let ok = |x: Option<Result<(f64, f64, f64, f64), i32>>| x.and_then(Result::ok);
-            let (m1, m2, m3) = (ok(m1), ok(m2), ok(m3));
-            let rho = m1.or(m2).map_or(0.0, |m| m.3);
-            let section = crate::quad4::ShellSection::isotropic(
-                t,
-                m1.map(|m| (m.0, m.2)),
-                m2.map(|m| (m.0, m.2, p.bmir)),
-                m3.map(|m| m.1 * p.tst),
-                rho * t + p.nsm,
-            );
-            let grids = &e.g;
-            let gs: Option<Vec<&aeroflutter_model::GridPoint>> =
-                grids.iter().map(|&g| self.model.grid(g)).collect();
-            let Some(gs) = gs else { continue };
-            let (frame, kl, ml) = if gs.len() == 3 {
-                let Some((frame, xy)) = crate::tria3::tria_frame([gs[0].x, gs[1].x, gs[2].x])
-                else {
-                    self.err(e.loc, label, "the three grids do not span a triangle");
+            let (section, mass_offset) = if let Some(p) = b.pshells.iter().find(|p| p.pid == e.pid)
+            {
+                let Some(t0) = p.t else {
+                    self.err(e.loc, label, format!("PSHELL {} has no thickness T", p.pid));
                     continue;
                 };
-                let Some((kl, area)) = crate::tria3::tria3_stiffness(&xy, &section) else {
+                let corners = &e.corners;
+                let t = if corners.iter().all(Option::is_none) || e.tflag != 0 {
+                    t0
+                } else {
+                    let ts: Vec<f64> = corners.iter().map(|c| c.unwrap_or(t0)).collect();
+                    if ts.iter().any(|&x| (x - ts[0]).abs() > 1e-12 * ts[0].abs()) {
+                        self.err(
+                            e.loc,
+                            label,
+                            "corner thicknesses T1..T4 that differ are not supported yet",
+                        );
+                        continue;
+                    }
+                    ts[0]
+                };
+                match crate::section::pshell(b, p, t, theta) {
+                    Ok(s) => (s, 0.0),
+                    Err(msg) => {
+                        self.err(e.loc, label, msg);
+                        continue;
+                    }
+                }
+            } else if let Some(p) = b.pcomps.iter().find(|p| p.pid == e.pid) {
+                match crate::section::pcomp(b, p, theta) {
+                    // The laminate's mass sits at its mid-thickness, Z0 + T/2 from the reference plane.
+                    Ok(s) => {
+                        let mid = p.z0.map_or(0.0, |z0| z0 + 0.5 * s.t);
+                        (s, mid)
+                    }
+                    Err(msg) => {
+                        self.err(e.loc, label, msg);
+                        continue;
+                    }
+                }
+            } else {
+                self.err(
+                    e.loc,
+                    label,
+                    format!("property {} is neither a PSHELL nor a PCOMP", e.pid),
+                );
+                continue;
+            };
+            let zoffs = e.zoffs.unwrap_or(0.0);
+            let section = crate::section::offset(section, zoffs);
+            let (kl, ml) = if tria {
+                let xy3 = [xy[0], xy[1], xy[2]];
+                let Some((kl, area)) = crate::tria3::tria3_stiffness(&xy3, &section) else {
                     self.err(e.loc, label, "the triangle is degenerate");
                     continue;
                 };
                 (
-                    frame,
                     kl,
                     crate::tria3::tria3_mass(area, section.mass_per_area, self.coupled),
                 )
             } else {
-                let Some((frame, xy)) =
-                    crate::quad4::quad_frame([gs[0].x, gs[1].x, gs[2].x, gs[3].x])
-                else {
-                    self.err(e.loc, label, "the four grids do not span a quadrilateral");
-                    continue;
-                };
-                let Some((kl, _)) = crate::quad4::quad4_stiffness(&xy, &section) else {
+                let xy4 = [xy[0], xy[1], xy[2], xy[3]];
+                let Some((kl, _)) = crate::quad4::quad4_stiffness(&xy4, &section) else {
                     self.err(e.loc, label, "the quadrilateral is degenerate or not convex, or its grids are not in order around it");
                     continue;
                 };
                 (
-                    frame,
                     kl,
-                    crate::quad4::quad4_mass(&xy, section.mass_per_area, self.coupled),
+                    crate::quad4::quad4_mass(&xy4, section.mass_per_area, self.coupled),
                 )
             };
             let cds: Vec<&[[f64; 3]; 3]> = gs.iter().map(|g| &g.cd_axes).collect();
-            let a = crate::elements::element_transform(&frame, &cds, &vec![[0.0; 3]; gs.len()]);
+            let n = gs.len();
+            let a = crate::elements::element_transform(&frame, &cds, &vec![[0.0; 3]; n]);
             let k = kl.congruence(&a);
-            let m = ml.congruence(&a);
-            self.scatter(grids, &k, false);
-            self.scatter(grids, &m, true);
+            // The mass at the middle surface, rigidly offset from the grids along the normal.
+            let z = zoffs + mass_offset;
+            let m = if z == 0.0 {
+                ml.congruence(&a)
+            } else {
+                let w = [frame[2][0] * z, frame[2][1] * z, frame[2][2] * z];
+                ml.congruence(&crate::elements::element_transform(
+                    &frame,
+                    &cds,
+                    &vec![w; n],
+                ))
+            };
+            self.scatter(&e.g, &k, false);
+            self.scatter(&e.g, &m, true);
         }
     }
 

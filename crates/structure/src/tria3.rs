@@ -175,7 +175,8 @@ mod tests {
     #[test]
     fn rigid_body_motions_are_free_and_constant_curvature_is_exact() {
         let xy = [[0.0, 0.0], [1.0, 0.1], [0.3, 0.8]];
-        let s = ShellSection::isotropic(0.01, Some((7e10, 0.3)), Some((7e10, 0.3, 1.0)), None, 27.0);
+        let s =
+            ShellSection::isotropic(0.01, Some((7e10, 0.3)), Some((7e10, 0.3, 1.0)), None, 27.0);
         let (k, _) = tria3_stiffness(&xy, &s).unwrap();
         let scale = k.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for m in 0..6 {

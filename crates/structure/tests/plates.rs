@@ -220,3 +220,152 @@ fn triangles_converge_to_the_thin_plate_solution() {
     eprintln!("triangles, simply supported: {} vs {f11}", f[0]);
     assert!((f[0] / f11 - 1.0).abs() < 1e-2, "{} vs {f11}", f[0]);
 }
+
+/// ω_mn of a simply supported, specially orthotropic square plate of side 1 (Jones, eq. 5.117):
+/// ω² ρt = π⁴ [D11 m⁴ + 2 (D12 + 2 D66) m² n² + D22 n⁴]; the lowest `k` in hertz.
+fn orthotropic_navier(d: [f64; 4], rho_t: f64, k: usize) -> Vec<f64> {
+    let [d11, d12, d22, d66] = d;
+    let mut f: Vec<f64> = (1..=4)
+        .flat_map(|m| (1..=4).map(move |n| (m as f64, n as f64)))
+        .map(|(m, n)| {
+            let w2 = std::f64::consts::PI.powi(4)
+                * (d11 * m.powi(4) + 2.0 * (d12 + 2.0 * d66) * m * m * n * n + d22 * n.powi(4))
+                / rho_t;
+            w2.sqrt() / (2.0 * std::f64::consts::PI)
+        })
+        .collect();
+    f.sort_by(f64::total_cmp);
+    f.truncate(k);
+    f
+}
+
+/// The lamina of the orthotropic tests: Q of E1 = 140 GPa, E2 = 10 GPa, ν12 = 0.3, G12 = 5 GPa.
+fn lamina_q() -> [f64; 4] {
+    let (e1, e2, nu12, g12) = (1.4e11, 1.0e10, 0.3, 5.0e9);
+    let den = 1.0 - nu12 * nu12 * e2 / e1;
+    [e1 / den, nu12 * e2 / den, e2 / den, g12]
+}
+
+fn with_material(deck: &str, t: f64, cards: &str) -> String {
+    deck.replace(
+        &format!("PSHELL,1,1,{t},1,,1\nMAT1,1,7.+10,,.3,2700.\n"),
+        cards,
+    )
+}
+
+#[test]
+fn orthotropic_plate_mat8_and_a_laminate() {
+    let t: f64 = 0.005;
+    let rho = 1600.0;
+    let q = lamina_q();
+    let c = t.powi(3) / 12.0;
+    // One MAT8 through the thickness, fibres along x.
+    let deck = with_material(
+        &plate_deck(16, t, Edges::SoftSupport, 3),
+        t,
+        &format!("PSHELL,1,1,{t},1\nMAT8,1,1.4+11,1.+10,.3,5.+9,,,{rho}\n"),
+    );
+    let f = solve(&deck);
+    let exact = orthotropic_navier([q[0] * c, q[1] * c, q[2] * c, q[3] * c], rho * t, 3);
+    eprintln!("MAT8: {f:?} vs {exact:?}");
+    for (a, b) in f.iter().zip(&exact) {
+        assert!((a / b - 1.0).abs() < 6e-3, "{f:?} vs {exact:?}");
+    }
+    // A symmetric cross-ply [0/90]s as PCOMP LAM = SYM: the 0° plies outside (Jones, eq. 4.28).
+    let deck = with_material(
+        &plate_deck(16, t, Edges::SoftSupport, 3),
+        t,
+        &format!(
+            "PCOMP,1,,,,,,,SYM\n,1,{},0.,,1,{},90.\nMAT8,1,1.4+11,1.+10,.3,5.+9,,,{rho}\n",
+            t / 4.0,
+            t / 4.0
+        ),
+    );
+    let f = solve(&deck);
+    let (outer, inner) = ((t / 2.0).powi(3) - (t / 4.0).powi(3), (t / 4.0).powi(3));
+    let d11 = 2.0 / 3.0 * (q[0] * outer + q[2] * inner);
+    let d22 = 2.0 / 3.0 * (q[2] * outer + q[0] * inner);
+    let exact = orthotropic_navier([d11, q[1] * c, d22, q[3] * c], rho * t, 3);
+    eprintln!("PCOMP [0/90]s: {f:?} vs {exact:?}");
+    for (a, b) in f.iter().zip(&exact) {
+        assert!((a / b - 1.0).abs() < 6e-3, "{f:?} vs {exact:?}");
+    }
+}
+
+#[test]
+fn material_angle_turns_the_lamina() {
+    // The lamina at THETA = 30° on every CQUAD4 against a MAT2 holding Q̄(30°) written out with
+    // the transformation of Jones, eq. 2.85.
+    let t = 0.005;
+    let [q11, q12, q22, q66] = lamina_q();
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let b11 = q11 * c.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * s.powi(4);
+    let b12 = (q11 + q22 - 4.0 * q66) * s * s * c * c + q12 * (s.powi(4) + c.powi(4));
+    let b22 = q11 * s.powi(4) + 2.0 * (q12 + 2.0 * q66) * s * s * c * c + q22 * c.powi(4);
+    let b16 = (q11 - q12 - 2.0 * q66) * s * c.powi(3) + (q12 - q22 + 2.0 * q66) * s.powi(3) * c;
+    let b26 = (q11 - q12 - 2.0 * q66) * s.powi(3) * c + (q12 - q22 + 2.0 * q66) * s * c.powi(3);
+    let b66 = (q11 + q22 - 2.0 * q12 - 2.0 * q66) * s * s * c * c + q66 * (s.powi(4) + c.powi(4));
+    let base = plate_deck(8, t, Edges::Clamped, 4);
+    let turned = with_material(
+        &base,
+        t,
+        &format!("PSHELL,1,1,{t},1\nMAT8,1,1.4+11,1.+10,.3,5.+9,,,1600.\n"),
+    )
+    .lines()
+    .map(|l| {
+        if l.starts_with("CQUAD4") {
+            format!("{l},30.")
+        } else {
+            l.to_string()
+        }
+    })
+    .collect::<Vec<_>>()
+    .join("\n");
+    let explicit = with_material(
+        &base,
+        t,
+        &format!("PSHELL,1,1,{t},1\nMAT2,1,{b11},{b12},{b16},{b22},{b26},{b66},1600.\n"),
+    );
+    let (fa, fb) = (solve(&turned), solve(&explicit));
+    eprintln!("THETA 30: {fa:?}, MAT2: {fb:?}");
+    for (a, b) in fa.iter().zip(&fb) {
+        assert!((a / b - 1.0).abs() < 1e-9, "{fa:?} vs {fb:?}");
+    }
+    // MCID: a coordinate system whose x-axis lies at 30° in the plate's plane.
+    let mcid =
+        turned.replace(",30.", ",5") + &format!("\nCORD2R,5,,0.,0.,0.,0.,0.,1.,\n,{c},{s},0.\n");
+    let fm = solve(&mcid);
+    for (a, b) in fm.iter().zip(&fa) {
+        assert!((a / b - 1.0).abs() < 1e-9, "MCID {fm:?} vs THETA {fa:?}");
+    }
+    // And the fibres along x give other modes (the angle is not ignored; on a square plate 60°
+    // mirrors 30° and would not tell).
+    let other = turned.replace(",30.", ",0.");
+    let fc = solve(&other);
+    assert!((fc[1] / fa[1] - 1.0).abs() > 1e-3, "{fc:?} vs {fa:?}");
+}
+
+#[test]
+fn offset_plate_bends_about_the_grid_plane() {
+    // In-plane motion held at every grid (PS 126): a plate whose middle surface is offset by
+    // ZOFFS = t/2 bends about the grids' plane, D' = D + z0² E t/(1 − ν²) = 4 D, so every
+    // frequency doubles (up to the rotary inertia of the offset mass).
+    let t = 0.005;
+    let base = plate_deck(16, t, Edges::SoftSupport, 2);
+    let offset = base
+        .lines()
+        .map(|l| {
+            if l.starts_with("CQUAD4") {
+                format!("{l},,{}", t / 2.0)
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let (f0, f1) = (solve(&base), solve(&offset));
+    eprintln!("ZOFFS t/2: {f1:?} vs 2 × {f0:?}");
+    for (a, b) in f1.iter().zip(&f0) {
+        assert!((a / (2.0 * b) - 1.0).abs() < 2e-3, "{f1:?} vs 2 × {f0:?}");
+    }
+}

@@ -954,7 +954,7 @@ card! {
     /// MAT8: orthotropic material for shells.
     Mat8 = "MAT8" {
         1 mid: Id, 2 e1: Real, 3 e2: Real, 4 nu12: Real, 5 g12: Real = 0.0,
-        6 g1z: Real = 1.0e8, 7 g2z: Real = 1.0e8, 8 rho: Real = 0.0,
+        6 g1z: OptReal, 7 g2z: OptReal, 8 rho: Real = 0.0,
         9 a1: Real = 0.0, 10 a2: Real = 0.0, 11 tref: Real = 0.0,
         12 xt: OptReal, 13 xc: OptReal, 14 yt: OptReal, 15 yc: OptReal, 16 s: OptReal,
         17 ge: Real = 0.0, 18 f12: OptReal, 19 strn: OptReal,
