@@ -325,6 +325,62 @@ pub fn neutral_axis_transform(n: [[f64; 2]; 2], rigid: bool) -> Dense {
     t
 }
 
+/// Static condensation of the released DOFs `r` (pin flags): K' = K_kk − K_kr K_rr⁻¹ K_rk, with
+/// zero rows and columns for `r`. None when K_rr is singular (a released rigid-body motion).
+pub fn release(k: &Dense, r: &[usize]) -> Option<Dense> {
+    let n = k.n;
+    let m = r.len();
+    // K_rr⁻¹ K_rk by Gaussian elimination with partial pivoting on [K_rr | K_r·].
+    let mut a: Vec<Vec<f64>> = r
+        .iter()
+        .map(|&i| r.iter().map(|&j| k.get(i, j)).collect())
+        .collect();
+    let mut rhs: Vec<Vec<f64>> = r
+        .iter()
+        .map(|&i| (0..n).map(|j| k.get(i, j)).collect())
+        .collect();
+    let scale = (0..n).map(|i| k.get(i, i).abs()).fold(0.0, f64::max);
+    for c in 0..m {
+        let p = (c..m).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs()))?;
+        if a[p][c].abs() <= 1e-10 * scale {
+            return None;
+        }
+        a.swap(c, p);
+        rhs.swap(c, p);
+        for row in 0..m {
+            if row != c {
+                let f = a[row][c] / a[c][c];
+                for q in 0..m {
+                    a[row][q] -= f * a[c][q];
+                }
+                for q in 0..n {
+                    rhs[row][q] -= f * rhs[c][q];
+                }
+            }
+        }
+    }
+    for c in 0..m {
+        let d = a[c][c];
+        for q in 0..n {
+            rhs[c][q] /= d;
+        }
+    }
+    let mut out = k.clone();
+    for i in 0..n {
+        for j in 0..n {
+            let v: f64 = (0..m).map(|c| k.get(i, r[c]) * rhs[c][j]).sum();
+            out.a[i * n + j] -= v;
+        }
+    }
+    for &i in r {
+        for j in 0..n {
+            out.a[i * n + j] = 0.0;
+            out.a[j * n + i] = 0.0;
+        }
+    }
+    Some(out)
+}
+
 /// Dense solve for the unit tests of the element matrices.
 #[cfg(test)]
 pub(crate) fn tests_solve(a: Vec<Vec<f64>>, b: Vec<f64>) -> Vec<f64> {
@@ -477,5 +533,38 @@ mod tests {
         assert!((mm.get(3, 3) - 0.5 * l * (0.4 + 2.7 * n2 * n2)).abs() < 1e-12);
         assert!((mm.get(1, 3) + 0.5 * l * 2.7 * n2).abs() < 1e-12);
         assert!((mm.get(0, 0) - 0.5 * l * 2.7).abs() < 1e-12);
+    }
+
+    #[test]
+    fn pin_flags_release_end_moments() {
+        let s = BeamSection {
+            e: 7e10,
+            g: 2.7e10,
+            a: 1e-3,
+            i1: 2e-7,
+            i2: 3e-7,
+            j: 1e-7,
+            k1: None,
+            k2: None,
+            mass_per_length: 0.0,
+        };
+        let l = 1.5;
+        let k = beam_stiffness_local(&s, l);
+        // PB = 6: the tip of a cantilever clamped at A carries no moment, lateral stiffness 3EI/L³.
+        let kb = release(&k, &[11]).unwrap();
+        let c = s.e * s.i1 / l.powi(3);
+        assert!(
+            (kb.get(7, 7) - 3.0 * c).abs() < 1e-9 * c,
+            "{}",
+            kb.get(7, 7)
+        );
+        assert!((0..12).all(|j| kb.get(11, j) == 0.0));
+        // PA = PB = 6: a link with no lateral stiffness in plane 1, the rest untouched.
+        let kab = release(&k, &[5, 11]).unwrap();
+        assert!(kab.get(1, 1).abs() < 1e-9 * c && kab.get(1, 7).abs() < 1e-9 * c);
+        assert!((kab.get(2, 2) - k.get(2, 2)).abs() < 1e-9 * k.get(2, 2));
+        assert!((kab.get(0, 0) - s.e * s.a / l).abs() < 1e-6);
+        // Releasing the twist at both ends leaves the twist free: refused.
+        assert!(release(&k, &[3, 9]).is_none());
     }
 }

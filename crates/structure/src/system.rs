@@ -87,9 +87,18 @@ pub struct System {
     pub wtmass: f64,
 }
 
-/// Whether a bar or beam releases any end component (PA/PB).
-fn has_pins(pa: Option<Dofs>, pb: Option<Dofs>) -> bool {
-    pa.is_some_and(|p| !p.is_empty()) || pb.is_some_and(|p| !p.is_empty())
+/// The local DOFs (0–11, element system) that pin flags PA/PB release.
+fn released(pa: Option<Dofs>, pb: Option<Dofs>) -> Vec<usize> {
+    let mut r: Vec<usize> = pa.map_or(Vec::new(), |p| {
+        p.components()
+            .filter(|&c| c > 0)
+            .map(|c| c as usize - 1)
+            .collect()
+    });
+    if let Some(p) = pb {
+        r.extend(p.components().filter(|&c| c > 0).map(|c| c as usize + 5));
+    }
+    r
 }
 
 /// Cards of the deck that describe structure but are not handled by the modal solution yet.
@@ -173,6 +182,7 @@ impl<'a> Builder<'a> {
         i_polar: f64,
         vector_in_basic: bool,
         neutral: [[f64; 2]; 2],
+        pins: &[usize],
     ) {
         let (ga, gb) = (self.model.grid(ends[0]), self.model.grid(ends[1]));
         let (Some(ga), Some(gb)) = (ga, gb) else {
@@ -205,6 +215,15 @@ impl<'a> Builder<'a> {
             // Axial force and bending act at the neutral axis, shear and torsion at the shear centre.
             k = k.congruence(&neutral_axis_transform(neutral, false));
         }
+        if !pins.is_empty() {
+            match crate::elements::release(&k, pins) {
+                Some(kr) => k = kr,
+                None => {
+                    self.err(loc, label, "the pin flags PA/PB release a rigid-body motion of the element (its released stiffness is singular)");
+                    return;
+                }
+            }
+        }
         let k = k.congruence(&a);
         let mut m = beam_mass_local(section.mass_per_length, i_polar, l, self.coupled);
         if neutral != [[0.0; 2]; 2] {
@@ -222,14 +241,6 @@ impl<'a> Builder<'a> {
         for e in &b.cbars {
             let label = format!("CBAR {}", e.eid);
             let d = e.with_defaults(baror);
-            if has_pins(e.pa, e.pb) {
-                self.err(
-                    e.loc,
-                    label,
-                    "pin flags PA/PB are not supported by the modal solution yet",
-                );
-                continue;
-            }
             let offt = d.offt.as_bytes();
             if offt[1] == b'O' || offt[2] == b'O' {
                 self.err(
@@ -297,20 +308,13 @@ impl<'a> Builder<'a> {
                 0.0,
                 offt[0] == b'B',
                 [[0.0; 2]; 2],
+                &released(e.pa, e.pb),
             );
         }
         let beamor = b.beamors.first().map(|o| &o.card);
         for e in &b.cbeams {
             let label = format!("CBEAM {}", e.eid);
             let d = e.with_defaults(beamor);
-            if has_pins(e.pa, e.pb) {
-                self.err(
-                    e.loc,
-                    label,
-                    "pin flags PA/PB are not supported by the modal solution yet",
-                );
-                continue;
-            }
             let basic_vector = match &d.flag {
                 BeamFlag::Offt(o) if o.as_bytes()[1] == b'O' || o.as_bytes()[2] == b'O' => {
                     self.err(
@@ -380,6 +384,7 @@ impl<'a> Builder<'a> {
                 i_polar,
                 basic_vector,
                 [[p.n1a, p.n2a], [p.n1b, p.n2b]],
+                &released(e.pa, e.pb),
             );
         }
     }
