@@ -325,6 +325,252 @@ pub fn neutral_axis_transform(n: [[f64; 2]; 2], rigid: bool) -> Dense {
     t
 }
 
+/// The section of a beam at a station x/L (0 at end A, 1 at end B).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Station {
+    pub x: f64,
+    pub a: f64,
+    pub i1: f64,
+    pub i2: f64,
+    pub i12: f64,
+    pub j: f64,
+    /// Mass per length, ρA + NSM.
+    pub m: f64,
+    /// Torsional mass inertia per length, ρ(I1 + I2).
+    pub ip: f64,
+}
+
+/// The section at x/L, linear between the stations.
+fn station_at(st: &[Station], x: f64) -> Station {
+    let k = st
+        .windows(2)
+        .position(|w| x <= w[1].x)
+        .unwrap_or(st.len().saturating_sub(2));
+    let (a, b) = (&st[k], &st[(k + 1).min(st.len() - 1)]);
+    let t = if b.x > a.x {
+        ((x - a.x) / (b.x - a.x)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let lerp = |p: f64, q: f64| p + t * (q - p);
+    Station {
+        x,
+        a: lerp(a.a, b.a),
+        i1: lerp(a.i1, b.i1),
+        i2: lerp(a.i2, b.i2),
+        i12: lerp(a.i12, b.i12),
+        j: lerp(a.j, b.j),
+        m: lerp(a.m, b.m),
+        ip: lerp(a.ip, b.ip),
+    }
+}
+
+/// Gauss–Legendre points and weights on [0, 1], 8 per station interval.
+fn quadrature(st: &[Station]) -> Vec<(f64, f64)> {
+    const X: [f64; 4] = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    const W: [f64; 4] = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    let mut breaks: Vec<f64> = st.iter().map(|s| s.x.clamp(0.0, 1.0)).collect();
+    breaks.push(0.0);
+    breaks.push(1.0);
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    let mut q = Vec::new();
+    for w in breaks.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+        for k in 0..4 {
+            q.push((c - h * X[k], h * W[k]));
+            q.push((c + h * X[k], h * W[k]));
+        }
+    }
+    q
+}
+
+/// Local 12×12 stiffness of a beam whose section varies along it (and may have I12), by the
+/// flexibility of the cantilever clamped at A: F_B = ∫ Φᵀ C Φ dx, K_BB = F_B⁻¹, and equilibrium
+/// for end A (Przemieniecki, §6.2). Bending M = E [[I2, −I12], [−I12, I1]] κ; transverse shear
+/// from k1, k2 unless I12 ≠ 0 anywhere (then rigid, as in Nastran). None if F_B is singular.
+pub fn beam_stiffness_varying(
+    e: f64,
+    g: f64,
+    k1: Option<f64>,
+    k2: Option<f64>,
+    st: &[Station],
+    l: f64,
+) -> Option<Dense> {
+    let any_i12 = st.iter().any(|s| s.i12 != 0.0);
+    let mut f = [[0.0f64; 6]; 6];
+    for (xi, w) in quadrature(st) {
+        let s = station_at(st, xi);
+        let mut c = [[0.0f64; 6]; 6];
+        c[0][0] = 1.0 / (e * s.a);
+        let shear = |k: Option<f64>| match k {
+            Some(k) if k > 0.0 && g > 0.0 && !any_i12 => 1.0 / (k * g * s.a),
+            _ => 0.0,
+        };
+        c[1][1] = shear(k1);
+        c[2][2] = shear(k2);
+        c[3][3] = 1.0 / (g * s.j);
+        let det = s.i1 * s.i2 - s.i12 * s.i12;
+        // Inverse of E [[I2, −I12], [−I12, I1]].
+        c[4][4] = s.i1 / (e * det);
+        c[5][5] = s.i2 / (e * det);
+        c[4][5] = s.i12 / (e * det);
+        c[5][4] = c[4][5];
+        // Φ: section resultants (N, Vy, Vz, Mx, My, Mz) from the tip loads at B.
+        let a = (1.0 - xi) * l;
+        let mut phi = [[0.0f64; 6]; 6];
+        for d in 0..6 {
+            phi[d][d] = 1.0;
+        }
+        phi[4][2] = -a;
+        phi[5][1] = a;
+        for p in 0..6 {
+            for q in 0..6 {
+                let mut v = 0.0;
+                for r in 0..6 {
+                    for t in 0..6 {
+                        v += phi[r][p] * c[r][t] * phi[t][q];
+                    }
+                }
+                f[p][q] += v * w * l;
+            }
+        }
+    }
+    let kbb = invert6(f)?;
+    // Γ: u_B = Γ u_A for a rigid motion, u_B = u_A + θ_A × (L e_x).
+    let mut gam = [[0.0f64; 6]; 6];
+    for d in 0..6 {
+        gam[d][d] = 1.0;
+    }
+    gam[1][5] = l;
+    gam[2][4] = -l;
+    let mut k = Dense::zeros(12);
+    for p in 0..6 {
+        for q in 0..6 {
+            let kg: f64 = (0..6).map(|r| kbb[p][r] * gam[r][q]).sum();
+            let gk: f64 = (0..6).map(|r| gam[r][p] * kbb[r][q]).sum();
+            let gkg: f64 = (0..6)
+                .map(|r| gam[r][p] * (0..6).map(|t| kbb[r][t] * gam[t][q]).sum::<f64>())
+                .sum();
+            k.a[(6 + p) * 12 + 6 + q] = kbb[p][q];
+            k.a[(6 + p) * 12 + q] = -kg;
+            k.a[p * 12 + 6 + q] = -gk;
+            k.a[p * 12 + q] = gkg;
+        }
+    }
+    Some(k)
+}
+
+/// The inverse of a symmetric positive definite 6×6 matrix (Gauss–Jordan); None if singular.
+fn invert6(a: [[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
+    let mut m = a;
+    let mut inv = [[0.0f64; 6]; 6];
+    for d in 0..6 {
+        inv[d][d] = 1.0;
+    }
+    let scale = (0..6).map(|i| a[i][i].abs()).fold(0.0, f64::max);
+    for c in 0..6 {
+        let p = (c..6).max_by(|&x, &y| m[x][c].abs().total_cmp(&m[y][c].abs()))?;
+        if !(m[p][c].abs() > 1e-300 && m[p][c].abs() > 1e-14 * scale) {
+            return None;
+        }
+        m.swap(c, p);
+        inv.swap(c, p);
+        let d = m[c][c];
+        for q in 0..6 {
+            m[c][q] /= d;
+            inv[c][q] /= d;
+        }
+        for r in 0..6 {
+            if r != c {
+                let f = m[r][c];
+                for q in 0..6 {
+                    m[r][q] -= f * m[c][q];
+                    inv[r][q] -= f * inv[c][q];
+                }
+            }
+        }
+    }
+    Some(inv)
+}
+
+/// Local 12×12 mass of a beam whose mass per length varies: lumped (∫ m N dx at each end, which
+/// keeps the first moment, in translations and twist) or coupled (∫ Nᵀ m N dx with linear axial
+/// and torsion and cubic bending shape functions).
+pub fn beam_mass_varying(st: &[Station], l: f64, coupled: bool) -> Dense {
+    let mut ms = Dense::zeros(12);
+    for (xi, w) in quadrature(st) {
+        let s = station_at(st, xi);
+        let dx = w * l;
+        let (na, nb) = (1.0 - xi, xi);
+        if !coupled {
+            for (o, n) in [(0, na), (6, nb)] {
+                for d in 0..3 {
+                    ms.add(o + d, o + d, s.m * n * dx);
+                }
+                ms.add(o + 3, o + 3, s.ip * n * dx);
+            }
+            continue;
+        }
+        // Hermite cubics: v = h1 v_A + h2 L θz_A + h3 v_B + h4 L θz_B; w likewise with −θy.
+        let h = [
+            1.0 - 3.0 * xi * xi + 2.0 * xi.powi(3),
+            l * (xi - 2.0 * xi * xi + xi.powi(3)),
+            3.0 * xi * xi - 2.0 * xi.powi(3),
+            l * (-xi * xi + xi.powi(3)),
+        ];
+        let mut rows: Vec<[f64; 12]> = Vec::new();
+        let mut u = [0.0; 12];
+        u[0] = na;
+        u[6] = nb;
+        let mut t = [0.0; 12];
+        t[3] = na;
+        t[9] = nb;
+        let mut v = [0.0; 12];
+        v[1] = h[0];
+        v[5] = h[1];
+        v[7] = h[2];
+        v[11] = h[3];
+        let mut wz = [0.0; 12];
+        wz[2] = h[0];
+        wz[4] = -h[1];
+        wz[8] = h[2];
+        wz[10] = -h[3];
+        rows.push(u);
+        rows.push(v);
+        rows.push(wz);
+        for r in &rows {
+            for p in 0..12 {
+                if r[p] == 0.0 {
+                    continue;
+                }
+                for q in 0..12 {
+                    if r[q] != 0.0 {
+                        ms.add(p, q, s.m * r[p] * r[q] * dx);
+                    }
+                }
+            }
+        }
+        for p in [3, 9] {
+            for q in [3, 9] {
+                ms.add(p, q, s.ip * t[p] * t[q] * dx);
+            }
+        }
+    }
+    ms
+}
+
 /// Static condensation of the released DOFs `r` (pin flags): K' = K_kk − K_kr K_rr⁻¹ K_rk, with
 /// zero rows and columns for `r`. None when K_rr is singular (a released rigid-body motion).
 pub fn release(k: &Dense, r: &[usize]) -> Option<Dense> {
@@ -566,5 +812,71 @@ mod tests {
         assert!((kab.get(0, 0) - s.e * s.a / l).abs() < 1e-6);
         // Releasing the twist at both ends leaves the twist free: refused.
         assert!(release(&k, &[3, 9]).is_none());
+    }
+
+    #[test]
+    fn varying_section_element_reduces_to_the_uniform_one() {
+        let s = BeamSection {
+            e: 7e10,
+            g: 2.7e10,
+            a: 1e-3,
+            i1: 2e-7,
+            i2: 3e-7,
+            j: 1e-7,
+            k1: Some(0.8),
+            k2: Some(0.9),
+            mass_per_length: 2.7,
+        };
+        let l = 0.7;
+        let st = |x: f64| Station {
+            x,
+            a: s.a,
+            i1: s.i1,
+            i2: s.i2,
+            i12: 0.0,
+            j: s.j,
+            m: 2.7,
+            ip: 0.02,
+        };
+        let kv = beam_stiffness_varying(s.e, s.g, s.k1, s.k2, &[st(0.0), st(1.0)], l).unwrap();
+        let ku = beam_stiffness_local(&s, l);
+        let scale = ku.a.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for (a, b) in kv.a.iter().zip(&ku.a) {
+            assert!((a - b).abs() < 1e-9 * scale, "{a} vs {b}");
+        }
+        for coupled in [false, true] {
+            let mv = beam_mass_varying(&[st(0.0), st(1.0)], l, coupled);
+            let mu = beam_mass_local(2.7, 0.02, l, coupled);
+            for (a, b) in mv.a.iter().zip(&mu.a) {
+                assert!((a - b).abs() < 1e-12, "coupled {coupled}: {a} vs {b}");
+            }
+        }
+        // A width-tapered cantilever (A and I linear, ratio 2 to 1): the tip deflection under a
+        // tip load, ∫ (L − x)² / (E I(x)) dx in closed form.
+        let (i0, i1) = (2e-7, 1e-7);
+        let tap = [
+            Station {
+                x: 0.0,
+                i1: i0,
+                ..st(0.0)
+            },
+            Station {
+                x: 1.0,
+                i1,
+                ..st(1.0)
+            },
+        ];
+        let k = beam_stiffness_varying(s.e, s.g, None, None, &tap, l).unwrap();
+        let kbb: Vec<Vec<f64>> = (6..12)
+            .map(|i| (6..12).map(|j| k.get(i, j)).collect())
+            .collect();
+        let x = solve(kbb, vec![0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        // I(x) = i0 (1 − c x / L), c = 1 − i1/i0: ∫0^L (L − x)²/(E i0 (1 − c x/L)) dx.
+        let c = 1.0 - i1 / i0;
+        // ∫0^1 (1 − ξ)² / (1 − c ξ) dξ = [(1 − q²)/2 − 2q(1 − q) + q² ln(1/q)] / c³, q = 1 − c.
+        let q = 1.0 - c;
+        let integral = ((1.0 - q * q) / 2.0 - 2.0 * q * (1.0 - q) - q * q * q.ln()) / c.powi(3);
+        let exact = l.powi(3) / (s.e * i0) * integral;
+        assert!((x[1] - exact).abs() < 1e-9 * exact, "{} vs {exact}", x[1]);
     }
 }

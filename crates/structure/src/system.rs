@@ -3,8 +3,9 @@
 //! to the free set (the a-set) on which the eigenproblem is solved.
 
 use crate::elements::{
-    beam_frame, beam_mass_local, beam_stiffness_local, beam_transform, grid_to_point,
-    neutral_axis_transform, point_mass, tensor_to_basic, vector_to_basic, BeamSection, Dense,
+    beam_frame, beam_mass_local, beam_mass_varying, beam_stiffness_local, beam_stiffness_varying,
+    beam_transform, grid_to_point, neutral_axis_transform, point_mass, tensor_to_basic,
+    vector_to_basic, BeamSection, Dense, Station,
 };
 use aeroflutter_bulk::cards::*;
 use aeroflutter_bulk::spec::{Dofs, MaterialAngle, Orientation};
@@ -183,6 +184,7 @@ impl<'a> Builder<'a> {
         vector_in_basic: bool,
         neutral: [[f64; 2]; 2],
         pins: &[usize],
+        varying: Option<&[Station]>,
     ) {
         let (ga, gb) = (self.model.grid(ends[0]), self.model.grid(ends[1]));
         let (Some(ga), Some(gb)) = (ga, gb) else {
@@ -210,7 +212,18 @@ impl<'a> Builder<'a> {
             return;
         };
         let a = beam_transform(&frame, [&ga.cd_axes, &gb.cd_axes], [wa, wb]);
-        let mut k = beam_stiffness_local(&section, l);
+        let mut k = match varying {
+            None => beam_stiffness_local(&section, l),
+            Some(st) => {
+                match beam_stiffness_varying(section.e, section.g, section.k1, section.k2, st, l) {
+                    Some(k) => k,
+                    None => {
+                        self.err(loc, label, "the section's flexibility is singular (a zero A, I1, I2 or J, or I1·I2 ≤ I12²)");
+                        return;
+                    }
+                }
+            }
+        };
         if neutral != [[0.0; 2]; 2] {
             // Axial force and bending act at the neutral axis, shear and torsion at the shear centre.
             k = k.congruence(&neutral_axis_transform(neutral, false));
@@ -225,7 +238,10 @@ impl<'a> Builder<'a> {
             }
         }
         let k = k.congruence(&a);
-        let mut m = beam_mass_local(section.mass_per_length, i_polar, l, self.coupled);
+        let mut m = match varying {
+            None => beam_mass_local(section.mass_per_length, i_polar, l, self.coupled),
+            Some(st) => beam_mass_varying(st, l, self.coupled),
+        };
         if neutral != [[0.0; 2]; 2] {
             // The section's mass sits at its centroid, the neutral axis, rigidly offset.
             m = m.congruence(&neutral_axis_transform(neutral, true));
@@ -264,17 +280,6 @@ impl<'a> Builder<'a> {
                 );
                 continue;
             };
-            if p.i12 != 0.0 {
-                self.err(
-                    e.loc,
-                    label,
-                    format!(
-                        "PBAR {} has I12 = {}: unsymmetric sections are not supported yet",
-                        p.pid, p.i12
-                    ),
-                );
-                continue;
-            }
             let Some((em, gm, rho)) = self.material(p.mid) else {
                 self.err(
                     e.loc,
@@ -297,6 +302,20 @@ impl<'a> Builder<'a> {
                 k2: p.k2,
                 mass_per_length: rho * p.a + p.nsm,
             };
+            // An unsymmetric section (I12 ≠ 0) takes the general element; K1, K2 are then ignored.
+            let unsymmetric = (p.i12 != 0.0).then(|| {
+                let st = |x: f64| Station {
+                    x,
+                    a: p.a,
+                    i1: p.i1,
+                    i2: p.i2,
+                    i12: p.i12,
+                    j: p.j,
+                    m: rho * p.a + p.nsm,
+                    ip: 0.0,
+                };
+                vec![st(0.0), st(1.0)]
+            });
             let offsets = [[e.w1a, e.w2a, e.w3a], [e.w1b, e.w2b, e.w3b]];
             self.line_element(
                 label,
@@ -309,6 +328,7 @@ impl<'a> Builder<'a> {
                 offt[0] == b'B',
                 [[0.0; 2]; 2],
                 &released(e.pa, e.pb),
+                unsymmetric.as_deref(),
             );
         }
         let beamor = b.beamors.first().map(|o| &o.card);
@@ -345,14 +365,14 @@ impl<'a> Builder<'a> {
             let uniform = p.stations.iter().all(|s| {
                 (s.a, s.i1, s.i2, s.i12, s.j, s.nsm) == (sa.a, sa.i1, sa.i2, sa.i12, sa.j, sa.nsm)
             });
-            let plain = [p.m1a, p.m2a, p.m1b, p.m2b, p.cw_a, p.cw_b, p.nsi_a, p.nsi_b]
+            let plain = [p.m1a, p.m2a, p.m1b, p.m2b, p.cw_a, p.cw_b]
                 .iter()
                 .all(|x| *x == 0.0);
-            if !uniform || !plain || sa.i12 != 0.0 || sb.i12 != 0.0 {
+            if !plain {
                 self.err(
                     e.loc,
                     label,
-                    format!("PBEAM {}: tapered sections, I12, neutral-axis or mass offsets (N, M), warping and NSI are not supported yet", p.pid),
+                    format!("PBEAM {}: offsets of the nonstructural mass (M1, M2) and warping (CW) are not supported yet", p.pid),
                 );
                 continue;
             }
@@ -371,8 +391,24 @@ impl<'a> Builder<'a> {
                 k2: Some(p.k2),
                 mass_per_length: rho * sa.a + sa.nsm,
             };
-            // Beam mass includes the torsional inertia ρ(I1 + I2) of the section.
-            let i_polar = rho * (sa.i1 + sa.i2);
+            // Beam mass includes the torsional inertia ρ(I1 + I2) of the section and NSI.
+            let i_polar = rho * (sa.i1 + sa.i2) + p.nsi_a;
+            let general = !uniform || sa.i12 != 0.0 || sb.i12 != 0.0 || p.nsi_a != p.nsi_b;
+            let stations: Option<Vec<Station>> = general.then(|| {
+                p.stations
+                    .iter()
+                    .map(|s| Station {
+                        x: s.x_xb,
+                        a: s.a,
+                        i1: s.i1,
+                        i2: s.i2,
+                        i12: s.i12,
+                        j: s.j,
+                        m: rho * s.a + s.nsm,
+                        ip: rho * (s.i1 + s.i2) + p.nsi_a + s.x_xb * (p.nsi_b - p.nsi_a),
+                    })
+                    .collect()
+            });
             let offsets = [[e.w1a, e.w2a, e.w3a], [e.w1b, e.w2b, e.w3b]];
             self.line_element(
                 label,
@@ -385,6 +421,7 @@ impl<'a> Builder<'a> {
                 basic_vector,
                 [[p.n1a, p.n2a], [p.n1b, p.n2b]],
                 &released(e.pa, e.pb),
+                stations.as_deref(),
             );
         }
     }

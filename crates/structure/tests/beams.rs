@@ -118,3 +118,108 @@ fn a_negative_mass_is_an_error() {
         "{e:?}"
     );
 }
+
+/// A 20-CBAR cantilever along x with orientation vector `v` and the section (I1, I2, I12).
+fn oriented_cantilever(v: [f64; 3], i1: f64, i2: f64, i12: f64) -> String {
+    let n = 20;
+    let mut s = String::from("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,6\n");
+    for i in 0..=n {
+        s += &format!("GRID,{},,{},0.,0.\n", i + 1, i as f64 / n as f64);
+    }
+    for i in 0..n {
+        s += &format!(
+            "CBAR,{},1,{},{},{:.10},{:.10},{:.10}\n",
+            i + 1,
+            i + 1,
+            i + 2,
+            v[0],
+            v[1],
+            v[2]
+        );
+    }
+    s += &format!("PBAR,1,1,1.-4,{i1:e},{i2:e},2.-8\n,,,,,,,,\n,,,{i12:e}\nMAT1,1,7.+10,,.3,2700.\nSPC1,1,123456,1\n");
+    s
+}
+
+#[test]
+fn unsymmetric_section_equals_its_principal_axes() {
+    // Principal moments Iu = 3e-8 along u, Iv = 1e-8, with u at α = 25° from the element y-axis:
+    // I1 = Iu cos²α + Iv sin²α, I2 = Iu sin²α + Iv cos²α, I12 = (Iu − Iv) sin α cos α. The same
+    // beam oriented along u with (Iu, Iv, 0) must have the same modes.
+    let (iu, iv) = (3e-8, 1e-8);
+    let a = 25f64.to_radians();
+    let (c, s) = (a.cos(), a.sin());
+    let i1 = iu * c * c + iv * s * s;
+    let i2 = iu * s * s + iv * c * c;
+    let i12 = (iu - iv) * s * c;
+    let f = modes(&oriented_cantilever([0.0, 1.0, 0.0], i1, i2, i12));
+    let g = modes(&oriented_cantilever([0.0, c, s], iu, iv, 0.0));
+    eprintln!("I12: {f:?}\nprincipal: {g:?}");
+    for (x, y) in f.iter().zip(&g) {
+        assert!((x / y - 1.0).abs() < 1e-8, "{f:?} vs {g:?}");
+    }
+    // Frequencies cannot tell the sign of I12 (the mirror section has the same ones); the first
+    // mode bends along the weak axis v = (−sin α, cos α) in the element's (y, z).
+    let d = read_str(
+        "i12.bdf",
+        &oriented_cantilever([0.0, 1.0, 0.0], i1, i2, i12),
+        None,
+    );
+    let (model, _) = aeroflutter_model::build(&d);
+    let sub = &d.case.resolved_subcases()[0];
+    let m = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap();
+    let tip = m.grid_ids.iter().position(|&g| g == 21).unwrap();
+    let shape = &m.modes[0].shape;
+    let (uy, uz) = (shape[tip * 6 + 1], shape[tip * 6 + 2]);
+    assert!(
+        (uy / uz + s / c).abs() < 1e-6,
+        "tip ({uy}, {uz}), expected slope {}",
+        -s / c
+    );
+}
+
+/// A cantilever CBEAM of `n` elements, width-tapered from A = 2e-4, I1 = 2e-8 at the root to
+/// half at the tip; `stations` gives each element its end values, otherwise each is uniform at
+/// its middle.
+fn tapered_cantilever(n: usize, stations: bool) -> String {
+    let mut s = String::from("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,4\n");
+    for i in 0..=n {
+        s += &format!("GRID,{},,{},0.,0.\n", i + 1, i as f64 / n as f64);
+    }
+    let at = |x: f64| 1.0 - 0.5 * x;
+    for i in 0..n {
+        let (xa, xb) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+        s += &format!("CBEAM,{},{},{},{},0.,1.,0.\n", i + 1, i + 1, i + 1, i + 2);
+        let (fa, fb) = if stations {
+            (at(xa), at(xb))
+        } else {
+            let m = at(0.5 * (xa + xb));
+            (m, m)
+        };
+        s += &format!(
+            "PBEAM,{},1,{:e},{:e},{:e},,{:e}\n,,,,,,,,\n,YES,1.,{:e},{:e},{:e},,{:e}\n",
+            i + 1,
+            2e-4 * fa,
+            2e-8 * fa,
+            1e-8 * fa,
+            3e-8 * fa,
+            2e-4 * fb,
+            2e-8 * fb,
+            1e-8 * fb,
+            3e-8 * fb
+        );
+    }
+    s += "MAT1,1,7.+10,,.3,2700.\nSPC1,1,123456,1\nPARAM,COUPMASS,1\n";
+    s
+}
+
+#[test]
+fn tapered_beam_converges_with_its_stations() {
+    // Ten tapered CBEAMs against 200 uniform steps of the same taper (coupled mass in both).
+    let f = modes(&tapered_cantilever(10, true));
+    let g = modes(&tapered_cantilever(200, false));
+    eprintln!("tapered: {f:?}\nsteps: {g:?}");
+    for (x, y) in f.iter().zip(&g) {
+        assert!((x / y - 1.0).abs() < 2e-4, "{f:?} vs {g:?}");
+    }
+}
