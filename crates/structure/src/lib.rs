@@ -21,6 +21,7 @@
 // Matrix code reads best with the indices of the formulas it implements.
 #![allow(clippy::needless_range_loop)]
 
+pub mod beam_section;
 pub mod eigen;
 pub mod elements;
 pub mod lanczos;

@@ -171,6 +171,95 @@ impl<'a> Builder<'a> {
         Some((e, g, m.rho))
     }
 
+    /// The PBAR equivalent to a PBARL (as Nastran derives it), from the section library.
+    fn pbar_from_pbarl(&self, l: &Pbarl) -> Result<Pbar, String> {
+        let nu = self.poisson(l.mid);
+        let s = crate::beam_section::properties(&l.kind, &l.dims, nu)
+            .map_err(|m| format!("PBARL {}: {m}", l.pid))?;
+        if s.n1 != 0.0 || s.n2 != 0.0 {
+            return Err(format!("PBARL {}: the {} section's centroid is not its shear centre, which a CBAR cannot represent; use CBAR with PBAR or CBEAM with PBEAML", l.pid, l.kind));
+        }
+        Ok(Pbar {
+            pid: l.pid,
+            mid: l.mid,
+            a: s.a,
+            i1: s.i1,
+            i2: s.i2,
+            j: s.j,
+            nsm: l.nsm,
+            c1: 0.0,
+            c2: 0.0,
+            d1: 0.0,
+            d2: 0.0,
+            e1: 0.0,
+            e2: 0.0,
+            f1: 0.0,
+            f2: 0.0,
+            k1: s.k1,
+            k2: s.k2,
+            i12: 0.0,
+        })
+    }
+
+    /// The PBEAM equivalent to a PBEAML: each station from the section library, the neutral axis
+    /// at the centroid of the section at either end.
+    fn pbeam_from_pbeaml(&self, l: &Pbeaml) -> Result<Pbeam, String> {
+        let nu = self.poisson(l.mid);
+        let props: Vec<crate::beam_section::Properties> = l
+            .stations
+            .iter()
+            .map(|st| crate::beam_section::properties(&l.kind, &st.dims, nu))
+            .collect::<Result<_, _>>()
+            .map_err(|m| format!("PBEAML {}: {m}", l.pid))?;
+        let stations = l
+            .stations
+            .iter()
+            .zip(&props)
+            .map(|(st, s)| BeamStation {
+                so: st.so.clone(),
+                x_xb: st.x_xb,
+                a: s.a,
+                i1: s.i1,
+                i2: s.i2,
+                i12: 0.0,
+                j: s.j,
+                nsm: st.nsm,
+                cdef: [0.0; 8],
+            })
+            .collect();
+        let (a, b) = (&props[0], props.last().expect("end B"));
+        Ok(Pbeam {
+            pid: l.pid,
+            mid: l.mid,
+            stations,
+            k1: a.k1.unwrap_or(0.0),
+            k2: a.k2.unwrap_or(0.0),
+            s1: 0.0,
+            s2: 0.0,
+            nsi_a: 0.0,
+            nsi_b: 0.0,
+            cw_a: 0.0,
+            cw_b: 0.0,
+            m1a: 0.0,
+            m2a: 0.0,
+            m1b: 0.0,
+            m2b: 0.0,
+            n1a: a.n1,
+            n2a: a.n2,
+            n1b: b.n1,
+            n2b: b.n2,
+        })
+    }
+
+    fn poisson(&self, mid: i32) -> f64 {
+        self.deck
+            .bulk
+            .mat1s
+            .iter()
+            .find(|m| m.mid == mid)
+            .map_or(0.3, |m| m.moduli().2)
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn line_element(
         &mut self,
@@ -269,17 +358,20 @@ impl<'a> Builder<'a> {
                 );
                 continue;
             }
-            let Some(p) = b.pbars.iter().find(|p| p.pid == d.pid) else {
-                self.err(
-                    e.loc,
-                    label,
-                    format!(
-                        "property {} is a PBARL, which the modal solution does not support yet",
-                        d.pid
-                    ),
-                );
-                continue;
+            let p = match b.pbars.iter().find(|p| p.pid == d.pid) {
+                Some(p) => p.card.clone(),
+                None => match b.pbarls.iter().find(|p| p.pid == d.pid) {
+                    Some(l) => match self.pbar_from_pbarl(l) {
+                        Ok(p) => p,
+                        Err(msg) => {
+                            self.err(e.loc, label, msg);
+                            continue;
+                        }
+                    },
+                    None => continue,
+                },
             };
+            let p = &p;
             let Some((em, gm, rho)) = self.material(p.mid) else {
                 self.err(
                     e.loc,
@@ -350,17 +442,20 @@ impl<'a> Builder<'a> {
                     continue;
                 }
             };
-            let Some(p) = b.pbeams.iter().find(|p| p.pid == d.pid) else {
-                self.err(
-                    e.loc,
-                    label,
-                    format!(
-                        "property {} is a PBEAML, which the modal solution does not support yet",
-                        d.pid
-                    ),
-                );
-                continue;
+            let p = match b.pbeams.iter().find(|p| p.pid == d.pid) {
+                Some(p) => p.card.clone(),
+                None => match b.pbeamls.iter().find(|p| p.pid == d.pid) {
+                    Some(l) => match self.pbeam_from_pbeaml(l) {
+                        Ok(p) => p,
+                        Err(msg) => {
+                            self.err(e.loc, label, msg);
+                            continue;
+                        }
+                    },
+                    None => continue,
+                },
             };
+            let p = &p;
             let (sa, sb) = (&p.stations[0], p.stations.last().expect("end B"));
             let uniform = p.stations.iter().all(|s| {
                 (s.a, s.i1, s.i2, s.i12, s.j, s.nsm) == (sa.a, sa.i1, sa.i2, sa.i12, sa.j, sa.nsm)

@@ -223,3 +223,75 @@ fn tapered_beam_converges_with_its_stations() {
         assert!((x / y - 1.0).abs() < 2e-4, "{f:?} vs {g:?}");
     }
 }
+
+#[test]
+fn section_library_matches_its_hand_computed_properties() {
+    // A 0.02 × 0.01 BAR on PBARL against the same numbers on a PBAR: A = 2e-4, I1 = b h³/12 with
+    // the height DIM2 along y, I2 = h b³/12, J by Roark, K = 10(1 + ν)/(12 + 11ν) (Cowper).
+    let base = cantilever(20, true, "");
+    let (b, h, nu) = (0.02f64, 0.01f64, 0.3f64);
+    let r = h / b;
+    let j = b * h.powi(3) * (1.0 / 3.0 - 0.21 * r * (1.0 - r.powi(4) / 12.0));
+    let k = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+    let pbar = format!(
+        "PBAR,1,1,{:e},{:e},{:e},{:e}\n,,,,,,,,\n,{k:e},{k:e}\n",
+        b * h,
+        b * h.powi(3) / 12.0,
+        h * b.powi(3) / 12.0,
+        j
+    );
+    let by_hand = base.replace("PBAR,1,1,1.-4,1.-8,1.-8,2.-8\n,,,,,,,,\n,,\n", &pbar);
+    let library = base.replace(
+        "PBAR,1,1,1.-4,1.-8,1.-8,2.-8\n,,,,,,,,\n,,\n",
+        &format!("PBARL,1,1,,BAR\n,{b},{h}\n"),
+    );
+    assert_ne!(by_hand, base);
+    let (f, g) = (modes(&by_hand), modes(&library));
+    for (x, y) in f.iter().zip(&g) {
+        assert!((x / y - 1.0).abs() < 1e-9, "{f:?} vs {g:?}");
+    }
+    // A section type the library lacks is refused with its name.
+    let d = read_str(
+        "z.bdf",
+        &base.replace(
+            "PBAR,1,1,1.-4,1.-8,1.-8,2.-8\n,,,,,,,,\n,,\n",
+            "PBARL,1,1,,Z\n,.01,.01,.01,.01\n",
+        ),
+        None,
+    );
+    let (model, _) = aeroflutter_model::build(&d);
+    let sub = &d.case.resolved_subcases()[0];
+    let err = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap_err();
+    assert!(
+        err.iter().any(|e| e
+            .to_string()
+            .contains("cross-section type Z is not supported")),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn pbeaml_rod_is_a_pbeam_rod() {
+    let r: f64 = 0.01;
+    let pi = std::f64::consts::PI;
+    let (a, i) = (pi * r * r, pi * r.powi(4) / 4.0);
+    let k = 6.0 * 1.3 / (7.0 + 1.8);
+    let beam = |prop: &str| {
+        let mut s = String::from("SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,4\n");
+        for n in 0..=10 {
+            s += &format!("GRID,{},,{},0.,0.\n", n + 1, n as f64 / 10.0);
+        }
+        for n in 0..10 {
+            s += &format!("CBEAM,{},1,{},{},0.,1.,0.\n", n + 1, n + 1, n + 2);
+        }
+        s + prop + "MAT1,1,7.+10,,.3,2700.\nSPC1,1,123456,1\n"
+    };
+    let f = modes(&beam(&format!("PBEAML,1,1,,ROD\n,{r}\n")));
+    let g = modes(&beam(&format!(
+        "PBEAM,1,1,{a:e},{i:e},{i:e},,{j:e}\n,,,,,,,,\n,NO,1.,{a:e},{i:e},{i:e},,{j:e}\n,{k:e},{k:e}\n",
+        j = 2.0 * i
+    )));
+    for (x, y) in f.iter().zip(&g) {
+        assert!((x / y - 1.0).abs() < 1e-9, "{f:?} vs {g:?}");
+    }
+}

@@ -1,0 +1,190 @@
+//! Section properties of the PBARL/PBEAML cross-section library from its dimensions (the shapes
+//! and DIMi of MSC Nastran's figures: y_elem along the height, z_elem along the width).
+
+/// Area, moments of inertia about the centroid, torsion constant, shear factors, and the
+/// centroid's offset (n1, n2) from the shear centre, where the element axis lies.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Properties {
+    pub a: f64,
+    pub i1: f64,
+    pub i2: f64,
+    pub j: f64,
+    pub k1: Option<f64>,
+    pub k2: Option<f64>,
+    pub n1: f64,
+    pub n2: f64,
+}
+
+/// The section types this library computes.
+pub const SUPPORTED: &str = "ROD, TUBE, TUBE2, BAR, BOX, I";
+
+/// Properties of section `kind` with dimensions `d`, for a material of Poisson ratio `nu`.
+pub fn properties(kind: &str, d: &[f64], nu: f64) -> Result<Properties, String> {
+    let pi = std::f64::consts::PI;
+    let need = |n: usize| {
+        if d.len() < n {
+            Err(format!("{kind} needs {n} dimensions, found {}", d.len()))
+        } else if d[..n].iter().any(|x| !(*x > 0.0)) {
+            Err(format!("{kind}: every dimension must be > 0"))
+        } else {
+            Ok(())
+        }
+    };
+    match kind {
+        "ROD" => {
+            need(1)?;
+            let r = d[0];
+            let i = pi * r.powi(4) / 4.0;
+            // Cowper (1966): k = 6(1 + ν)/(7 + 6ν) for a solid circle.
+            let k = 6.0 * (1.0 + nu) / (7.0 + 6.0 * nu);
+            Ok(sym(pi * r * r, i, i, 2.0 * i, k, k))
+        }
+        "TUBE" | "TUBE2" => {
+            need(2)?;
+            let (ro, ri) = if kind == "TUBE" {
+                (d[0], d[1])
+            } else {
+                (d[0], d[0] - d[1])
+            };
+            if !(ri >= 0.0 && ri < ro) {
+                return Err(format!(
+                    "{kind}: the inner radius must lie between 0 and the outer radius"
+                ));
+            }
+            let i = pi * (ro.powi(4) - ri.powi(4)) / 4.0;
+            // Cowper (1966) for a hollow circle, m = ri/ro.
+            let m2 = (ri / ro).powi(2);
+            let k = 6.0 * (1.0 + nu) * (1.0 + m2).powi(2)
+                / ((7.0 + 6.0 * nu) * (1.0 + m2).powi(2) + (20.0 + 12.0 * nu) * m2);
+            Ok(sym(pi * (ro * ro - ri * ri), i, i, 2.0 * i, k, k))
+        }
+        "BAR" => {
+            need(2)?;
+            // DIM1 the width (along z), DIM2 the height (along y).
+            let (b, h) = (d[0], d[1]);
+            let (long, short) = (b.max(h), b.min(h));
+            // Roark, table 10.1 case 4: J = a b³ [1/3 − 0.21 (b/a)(1 − b⁴/(12 a⁴))].
+            let r = short / long;
+            let j = long * short.powi(3) * (1.0 / 3.0 - 0.21 * r * (1.0 - r.powi(4) / 12.0));
+            // Cowper (1966): k = 10(1 + ν)/(12 + 11ν) for a rectangle.
+            let k = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
+            Ok(sym(
+                b * h,
+                b * h.powi(3) / 12.0,
+                h * b.powi(3) / 12.0,
+                j,
+                k,
+                k,
+            ))
+        }
+        "BOX" => {
+            need(4)?;
+            // DIM1 width, DIM2 height, DIM3 thickness of the horizontal walls, DIM4 of the vertical.
+            let (b, h, t1, t2) = (d[0], d[1], d[2], d[3]);
+            let (bi, hi) = (b - 2.0 * t2, h - 2.0 * t1);
+            if !(bi > 0.0 && hi > 0.0) {
+                return Err("BOX: the walls are thicker than the box".into());
+            }
+            let a = b * h - bi * hi;
+            // Bredt over the wall mid-lines: J = 2 t1 t2 (b − t2)² (h − t1)² / (b t2 + h t1 − t2² − t1²).
+            let j = 2.0 * t1 * t2 * (b - t2).powi(2) * (h - t1).powi(2)
+                / (b * t2 + h * t1 - t2 * t2 - t1 * t1);
+            // Shear carried by the walls parallel to it.
+            let (k1, k2) = (2.0 * h * t2 / a, 2.0 * b * t1 / a);
+            Ok(sym(
+                a,
+                (b * h.powi(3) - bi * hi.powi(3)) / 12.0,
+                (h * b.powi(3) - hi * bi.powi(3)) / 12.0,
+                j,
+                k1,
+                k2,
+            ))
+        }
+        "I" => {
+            need(6)?;
+            // DIM1 height, DIM2/DIM5 bottom flange width/thickness, DIM3/DIM6 top, DIM4 web.
+            let (h, wb, wt, tw, tb, tt) = (d[0], d[1], d[2], d[3], d[4], d[5]);
+            let hw = h - tb - tt;
+            if hw <= 0.0 {
+                return Err("I: the flanges are thicker than the section".into());
+            }
+            // y from the bottom face.
+            let parts = [
+                (wb * tb, 0.5 * tb, wb, tb),
+                (tw * hw, tb + 0.5 * hw, tw, hw),
+                (wt * tt, h - 0.5 * tt, wt, tt),
+            ];
+            let a: f64 = parts.iter().map(|p| p.0).sum();
+            let yc = parts.iter().map(|p| p.0 * p.1).sum::<f64>() / a;
+            let i1: f64 = parts
+                .iter()
+                .map(|&(ar, y, w, t)| w * t.powi(3) / 12.0 + ar * (y - yc).powi(2))
+                .sum();
+            let i2: f64 = parts.iter().map(|&(_, _, w, t)| t * w.powi(3) / 12.0).sum();
+            // Open thin-walled section: J = Σ b t³ / 3 over the three plates.
+            let j = (wb * tb.powi(3) + wt * tt.powi(3) + hw * tw.powi(3)) / 3.0;
+            // The shear centre between the flange mid-planes, nearer the stiffer flange.
+            let (ib, it) = (tb * wb.powi(3), tt * wt.powi(3));
+            let (yb, yt) = (0.5 * tb, h - 0.5 * tt);
+            let ysc = yb + (yt - yb) * it / (ib + it);
+            Ok(Properties {
+                a,
+                i1,
+                i2,
+                j,
+                k1: Some(tw * h / a),
+                k2: Some(5.0 / 6.0 * (wb * tb + wt * tt) / a),
+                n1: yc - ysc,
+                n2: 0.0,
+            })
+        }
+        other => Err(format!(
+            "cross-section type {other} is not supported yet (supported: {SUPPORTED})"
+        )),
+    }
+}
+
+fn sym(a: f64, i1: f64, i2: f64, j: f64, k1: f64, k2: f64) -> Properties {
+    Properties {
+        a,
+        i1,
+        i2,
+        j,
+        k1: Some(k1),
+        k2: Some(k2),
+        n1: 0.0,
+        n2: 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn library_sections() {
+        let p = properties("ROD", &[0.005], 0.3).unwrap();
+        assert!((p.a - 7.853982e-5).abs() < 1e-10 && (p.j - 9.817477e-10).abs() < 1e-15);
+        assert!((p.k1.unwrap() - 0.886364).abs() < 1e-6);
+        let p = properties("BAR", &[0.05, 0.1], 0.3).unwrap();
+        assert!((p.i1 - 0.05 * 0.1f64.powi(3) / 12.0).abs() < 1e-15);
+        // J of a 2:1 rectangle, Roark: 0.229 a b³ with a = 0.1, b = 0.05 (β = 0.229, Timoshenko).
+        assert!(
+            (p.j / (0.1 * 0.05f64.powi(3)) - 0.229).abs() < 2e-3,
+            "{}",
+            p.j
+        );
+        let p = properties("TUBE", &[0.02, 1e-9], 0.3).unwrap();
+        let r = properties("ROD", &[0.02], 0.3).unwrap();
+        assert!((p.k1.unwrap() - r.k1.unwrap()).abs() < 1e-9 && (p.a - r.a).abs() < 1e-15);
+        // A doubly symmetric I: its centroid is its shear centre.
+        let p = properties("I", &[0.2, 0.1, 0.1, 0.01, 0.02, 0.02], 0.3).unwrap();
+        let i1 = (0.1 * 0.2f64.powi(3) - 0.09 * 0.16f64.powi(3)) / 12.0;
+        assert!((p.i1 - i1).abs() < 1e-12 && p.n1.abs() < 1e-15);
+        // Unequal flanges: the centroid lies below the shear centre when the top flange is wider.
+        let p = properties("I", &[0.2, 0.05, 0.15, 0.01, 0.02, 0.02], 0.3).unwrap();
+        assert!(p.n1 < 0.0, "{}", p.n1);
+        assert!(properties("Z", &[1.0, 1.0, 1.0, 1.0], 0.3).is_err());
+        assert!(properties("BOX", &[0.1, 0.1, 0.06, 0.01], 0.3).is_err());
+    }
+}
