@@ -24,7 +24,7 @@ pub fn properties(kind: &str, d: &[f64], nu: f64) -> Result<Properties, String> 
     let need = |n: usize| {
         if d.len() < n {
             Err(format!("{kind} needs {n} dimensions, found {}", d.len()))
-        } else if d[..n].iter().any(|x| !(*x > 0.0)) {
+        } else if d[..n].iter().any(|x| x.is_nan() || *x <= 0.0) {
             Err(format!("{kind}: every dimension must be > 0"))
         } else {
             Ok(())
@@ -46,7 +46,7 @@ pub fn properties(kind: &str, d: &[f64], nu: f64) -> Result<Properties, String> 
             } else {
                 (d[0], d[0] - d[1])
             };
-            if !(ri >= 0.0 && ri < ro) {
+            if ri.is_nan() || ri < 0.0 || ri >= ro {
                 return Err(format!(
                     "{kind}: the inner radius must lie between 0 and the outer radius"
                 ));
@@ -82,7 +82,7 @@ pub fn properties(kind: &str, d: &[f64], nu: f64) -> Result<Properties, String> 
             // DIM1 width, DIM2 height, DIM3 thickness of the horizontal walls, DIM4 of the vertical.
             let (b, h, t1, t2) = (d[0], d[1], d[2], d[3]);
             let (bi, hi) = (b - 2.0 * t2, h - 2.0 * t1);
-            if !(bi > 0.0 && hi > 0.0) {
+            if bi <= 0.0 || hi <= 0.0 {
                 return Err("BOX: the walls are thicker than the box".into());
             }
             let a = b * h - bi * hi;
