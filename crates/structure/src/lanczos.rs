@@ -36,21 +36,41 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 ///
 /// The shift matters for the speed: with σ far below the roots, (λ − σ)⁻¹ crowds them together. A
 /// first short run from `sigma` estimates the lowest elastic root λ₁, and the solution proper shifts
-/// to σ = −λ₁/2 (still below every root, rigid-body modes included).
+/// to σ = −λ₁/2 (still below every root, rigid-body modes included). Returns the shift used too.
 pub fn lowest(
     k: &Sparse,
     m: &Sparse,
     nd: usize,
     sigma: f64,
     step: &mut dyn FnMut(usize, usize),
-) -> Result<(Vec<f64>, Vec<Vec<f64>>), EigenError> {
-    let ((trial, _), _) = run(k, m, nd.min(k.n), sigma, 30, &mut |_, _| {})?;
+) -> Result<(Vec<f64>, Vec<Vec<f64>>, f64), EigenError> {
+    let ((trial, _), _) = run(k, m, nd.min(k.n), sigma, 30, &[], &mut |_, _| {})?;
     let scale = trial.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let sigma = match trial.iter().copied().find(|&l| l > 1e-8 * scale) {
         Some(l1) if -0.5 * l1 > sigma => -0.5 * l1,
         _ => sigma,
     };
-    let ((vals, vecs), converged) = run(k, m, nd, sigma, k.n.min(20 * nd + 200), step)?;
+    let ((vals, vecs), converged) = run(k, m, nd, sigma, k.n.min(20 * nd + 200), &[], step)?;
+    if !converged {
+        return Err(EigenError::NotConverged);
+    }
+    Ok((vals, vecs, sigma))
+}
+
+/// The lowest `nd` eigenpairs M-orthogonal to `locked` (M-normalized eigenvectors already found):
+/// the Lanczos run deflated of them, which finds roots a first run missed (a repeated or tightly
+/// clustered root shows in a single Krylov space only once).
+pub fn more(
+    k: &Sparse,
+    m: &Sparse,
+    nd: usize,
+    sigma: f64,
+    locked: &[Vec<f64>],
+    step: &mut dyn FnMut(usize, usize),
+) -> Result<Eigenpairs, EigenError> {
+    let free = k.n.saturating_sub(locked.len());
+    let steps = free.min(20 * (nd + locked.len()) + 200);
+    let ((vals, vecs), converged) = run(k, m, nd.min(free), sigma, steps, locked, step)?;
     if !converged {
         return Err(EigenError::NotConverged);
     }
@@ -64,9 +84,25 @@ fn run(
     nd: usize,
     sigma: f64,
     max_steps: usize,
+    locked: &[Vec<f64>],
     step: &mut dyn FnMut(usize, usize),
 ) -> Result<(Eigenpairs, bool), EigenError> {
     let n = k.n;
+    // M φ of the locked vectors, to keep the Krylov space M-orthogonal to them.
+    let m_locked: Vec<Vec<f64>> = locked
+        .iter()
+        .map(|x| {
+            let mut y = vec![0.0; n];
+            m.mul(x, &mut y);
+            y
+        })
+        .collect();
+    let deflate = |w: &mut Vec<f64>| {
+        for (x, mx) in locked.iter().zip(&m_locked) {
+            let c = dot(w, mx);
+            w.iter_mut().zip(x).for_each(|(wv, xv)| *wv -= c * xv);
+        }
+    };
     if n == 0 {
         return Err(EigenError::Empty);
     }
@@ -103,6 +139,8 @@ fn run(
         })
         .collect();
     let mut q = op(&r, &mut mx);
+    deflate(&mut q);
+    deflate(&mut q);
     let mut mq = vec![0.0; n];
     m.mul(&q, &mut mq);
     let b0 = dot(&q, &mq).sqrt();
@@ -124,6 +162,7 @@ fn run(
         // Full reorthogonalization in the M-inner product, twice (the first pass gives α_j).
         let a_j = dot(&w, &mqs[j]);
         for _ in 0..2 {
+            deflate(&mut w);
             for (qi, mqi) in qs.iter().zip(&mqs) {
                 let c = dot(&w, mqi);
                 w.iter_mut().zip(qi).for_each(|(wv, qv)| *wv -= c * qv);
@@ -272,4 +311,46 @@ pub fn count_below(k: &Sparse, m: &Sparse, shift: f64) -> Result<usize, EigenErr
     // Column j of the simplicial factor starts with its diagonal, D_jj.
     let cp = symbolic.col_ptr();
     Ok((0..n).filter(|&j| l_values[cp[j]] < 0.0).count())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deflated_runs_find_the_copies_of_a_repeated_root() {
+        // K = diag(1, 2, 2, 2, 3, 4, …), M = I: one Krylov space holds the root 2 once; the
+        // Sturm count says three lie below 2.5, and runs deflated of the vectors found give the rest.
+        let n = 400;
+        let diag: Vec<f64> = (0..n)
+            .map(|i| match i {
+                0 => 1.0,
+                1..=3 => 2.0,
+                _ => (i - 1) as f64,
+            })
+            .collect();
+        let k = Sparse {
+            n,
+            entries: (0..n).map(|i| (i, i, diag[i])).collect(),
+        };
+        let m = Sparse {
+            n,
+            entries: (0..n).map(|i| (i, i, 1.0)).collect(),
+        };
+        let (vals, mut vecs, sigma) = lowest(&k, &m, 4, -0.1, &mut |_, _| {}).unwrap();
+        let below = count_below(&k, &m, 2.5).unwrap();
+        assert_eq!(below, 4);
+        let mut found: Vec<f64> = vals.iter().copied().filter(|&v| v < 2.5).collect();
+        while found.len() < below {
+            let (v2, x2) = more(&k, &m, below - found.len(), sigma, &vecs, &mut |_, _| {}).unwrap();
+            assert!(!v2.is_empty());
+            found.extend(v2.iter().copied().filter(|&v| v < 2.5));
+            vecs.extend(x2);
+            assert!(found.len() <= below, "{found:?}");
+        }
+        found.sort_by(f64::total_cmp);
+        for (f, e) in found.iter().zip([1.0, 2.0, 2.0, 2.0]) {
+            assert!((f - e).abs() < 1e-8, "{found:?}");
+        }
+    }
 }

@@ -223,28 +223,58 @@ pub fn normal_modes_with_progress(
         if nd == 0 {
             (Vec::new(), Vec::new(), MassMatrix::Sparse(m), 0.0)
         } else {
-            let (vals, vecs) = lanczos::lowest(&k, &m, nd, sigma, &mut |step, max| {
-                progress(Stage::Lanczos {
-                    step,
-                    max,
-                    wanted: nd,
+            let (mut vals, mut vecs, sigma) =
+                lanczos::lowest(&k, &m, nd, sigma, &mut |step, max| {
+                    progress(Stage::Lanczos {
+                        step,
+                        max,
+                        wanted: nd,
+                    })
                 })
-            })
-            .map_err(err)?;
+                .map_err(err)?;
             // Sturm check: exactly as many roots lie below the highest one found (just above it).
+            // Missed roots (repeated or clustered ones) are sought again by Lanczos runs deflated of
+            // the vectors found, until the count agrees.
+            // A cluster of roots straddling the top within the cut counts too: roots found above the
+            // top by the deflated runs count against the Sturm number before the lowest ND are kept.
             let top = *vals.last().expect("nd > 0");
             let cut = top + 1e-6 * top.abs().max(1e-12 * tk / tm.max(f64::MIN_POSITIVE));
-            progress(Stage::SturmCheck);
-            let count = lanczos::count_below(&k, &m, cut).map_err(err)?;
-            if count > vals.len() {
-                return Err(fail(format!(
-                    "{}: the Sturm count finds {count} roots below {:.6e}, the Lanczos iteration {}: {} were missed",
-                    req.label,
-                    top,
-                    vals.len(),
-                    count - vals.len()
-                )));
+            let mut tries = 0;
+            loop {
+                progress(Stage::SturmCheck);
+                let count = lanczos::count_below(&k, &m, cut).map_err(err)?;
+                let known = vals.iter().filter(|&&v| v < cut).count();
+                if count <= known {
+                    break;
+                }
+                tries += 1;
+                if tries > 10 {
+                    return Err(fail(format!(
+                        "{}: the Sturm count finds {count} roots below {:.6e}, the Lanczos iteration {known}: {} were missed",
+                        req.label,
+                        cut,
+                        count - known
+                    )));
+                }
+                let missing = count - known;
+                let (v2, x2) = lanczos::more(&k, &m, missing, sigma, &vecs, &mut |step, max| {
+                    progress(Stage::Lanczos {
+                        step,
+                        max,
+                        wanted: missing,
+                    })
+                })
+                .map_err(err)?;
+                let mut pairs: Vec<(f64, Vec<f64>)> = vals
+                    .into_iter()
+                    .zip(vecs)
+                    .chain(v2.into_iter().zip(x2))
+                    .collect();
+                pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+                (vals, vecs) = pairs.into_iter().unzip();
             }
+            vals.truncate(nd);
+            vecs.truncate(nd);
             let k_max = k.entries.iter().fold(0.0f64, |a, e| a.max(e.2.abs()));
             (vals, vecs, MassMatrix::Sparse(m), k_max)
         }

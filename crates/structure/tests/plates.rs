@@ -118,7 +118,7 @@ fn sparse_lanczos_agrees_with_the_dense_solver() {
     let (kd, md) = system.reduced();
     let (dense, _) = eigen::solve_dense(&kd, &md).unwrap();
     let (ks, ms) = system.reduced_sparse();
-    let (sparse, vecs) = lanczos::lowest(&ks, &ms, 8, -1.0, &mut |_, _| {}).unwrap();
+    let (sparse, vecs, _) = lanczos::lowest(&ks, &ms, 8, -1.0, &mut |_, _| {}).unwrap();
     assert_eq!(sparse.len(), 8);
     for i in 0..8 {
         assert!(
