@@ -24,6 +24,9 @@ impl Sparse {
     }
 }
 
+/// Eigenvalues, their vectors, and the shift σ the run used.
+pub type ShiftedPairs = (Vec<f64>, Vec<Vec<f64>>, f64);
+
 /// Eigenvalues and their vectors.
 type Eigenpairs = (Vec<f64>, Vec<Vec<f64>>);
 
@@ -43,7 +46,7 @@ pub fn lowest(
     nd: usize,
     sigma: f64,
     step: &mut dyn FnMut(usize, usize),
-) -> Result<(Vec<f64>, Vec<Vec<f64>>, f64), EigenError> {
+) -> Result<ShiftedPairs, EigenError> {
     let ((trial, _), _) = run(k, m, nd.min(k.n), sigma, 30, &[], &mut |_, _| {})?;
     let scale = trial.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let sigma = match trial.iter().copied().find(|&l| l > 1e-8 * scale) {
