@@ -1,0 +1,409 @@
+//! The Doublet Lattice Method: AJJ with w_i/V = Σ_j AJJ_ij Δcp_j (Albano & Rodden 1969), the
+//! steady part by horseshoe vortices in Prandtl–Glauert coordinates (exact at k = 0) and the
+//! oscillatory increment by the quartic approximation of the kernel numerator over each doublet
+//! line (Rodden, Taylor & McIntosh 1998).
+
+use crate::kernel::numerators;
+use crate::panels::AeroBox;
+use aeroflutter_model::coord::Vec3;
+use num_complex::Complex64 as C;
+use rayon::prelude::*;
+
+/// The symmetry of the flow about the x-z plane (AERO/AEROS SYMXZ).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Symmetry {
+    None,
+    Symmetric,
+    Antisymmetric,
+}
+
+/// How the incremental kernel numerator is approximated along each doublet line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Approximation {
+    /// Through three points (Albano & Rodden 1969).
+    Parabolic,
+    /// Through five points (Rodden, Taylor & McIntosh 1998), Nastran's default.
+    Quartic,
+}
+
+/// A dense complex matrix, row-major.
+#[derive(Debug, Clone)]
+pub struct Matrix {
+    pub n: usize,
+    pub a: Vec<C>,
+}
+
+impl Matrix {
+    pub fn get(&self, i: usize, j: usize) -> C {
+        self.a[i * self.n + j]
+    }
+}
+
+/// The doublet line of a sending box in its own frame: mid-point, half-span e, tan Λ, dihedral γ.
+struct Line {
+    mid: Vec3,
+    e: f64,
+    tan_sweep: f64,
+    gamma: f64,
+    chord: f64,
+    a: Vec3,
+    b: Vec3,
+    igid: i32,
+}
+
+fn line(a: Vec3, b: Vec3, chord: f64, igid: i32) -> Line {
+    let (dy, dz) = (b[1] - a[1], b[2] - a[2]);
+    let e = 0.5 * (dy * dy + dz * dz).sqrt();
+    Line {
+        mid: [
+            0.5 * (a[0] + b[0]),
+            0.5 * (a[1] + b[1]),
+            0.5 * (a[2] + b[2]),
+        ],
+        e,
+        tan_sweep: (b[0] - a[0]) / (2.0 * e),
+        gamma: dz.atan2(dy),
+        chord,
+        a,
+        b,
+        igid,
+    }
+}
+
+/// AJJ of the boxes at Mach `mach` (< 1) and ω/V = `kr` (the reduced frequency k = ωb/V over b).
+pub fn ajj(
+    boxes: &[AeroBox],
+    mach: f64,
+    kr: f64,
+    symmetry: Symmetry,
+    approximation: Approximation,
+) -> Result<Matrix, String> {
+    if !(0.0..1.0).contains(&mach) {
+        return Err(format!(
+            "Mach {mach}: the doublet lattice method is for subsonic flow, 0 ≤ M < 1"
+        ));
+    }
+    if !kr.is_finite() || kr < 0.0 {
+        return Err(format!("ω/V = {kr}: the reduced frequency must be ≥ 0"));
+    }
+    let n = boxes.len();
+    let lines: Vec<(Line, f64)> = boxes
+        .iter()
+        .map(|b| (line(b.a, b.b, b.chord, b.igid), 1.0))
+        .collect();
+    let images = match symmetry {
+        Symmetry::None => 0.0,
+        Symmetry::Symmetric => 1.0,
+        Symmetry::Antisymmetric => -1.0,
+    };
+    let mirror = |p: Vec3| [p[0], -p[1], p[2]];
+    let mut image_lines = Vec::new();
+    if images != 0.0 {
+        for b in boxes {
+            // The image runs from the mirrored outboard end to the mirrored inboard end, so that
+            // it lifts the same way (symmetric) or the other way (antisymmetric, the sign).
+            image_lines.push((line(mirror(b.b), mirror(b.a), b.chord, b.igid), images));
+        }
+    }
+    let receivers: Vec<(Vec3, f64, i32)> = boxes
+        .iter()
+        .map(|b| (b.control, (-b.normal[1]).atan2(b.normal[2]), b.igid))
+        .collect();
+    let mut a = vec![C::new(0.0, 0.0); n * n];
+    a.par_chunks_mut(n).enumerate().for_each(|(i, row)| {
+        let (p, gamma_r, igid) = receivers[i];
+        for j in 0..n {
+            let mut d = C::new(0.0, 0.0);
+            let sources = std::iter::once(&lines[j]).chain(image_lines.get(j));
+            for (l, sign) in sources {
+                if l.igid != igid {
+                    continue;
+                }
+                d += *sign * influence(l, p, gamma_r, mach, kr, approximation);
+            }
+            row[j] = d;
+        }
+    });
+    Ok(Matrix { n, a })
+}
+
+/// D_ij: the normalwash at point `p` (receiving dihedral γ_r) per unit Δcp on the line.
+fn influence(
+    l: &Line,
+    p: Vec3,
+    gamma_r: f64,
+    mach: f64,
+    kr: f64,
+    approximation: Approximation,
+) -> C {
+    let beta = (1.0 - mach * mach).sqrt();
+    let normal = [0.0, -gamma_r.sin(), gamma_r.cos()];
+    // Steady: D0 = −Δx/(8π) · F·n, F the horseshoe's Biot–Savart factor in x/β (kernel K10).
+    let stretch = |q: Vec3| [q[0] / beta, q[1], q[2]];
+    let f = horseshoe(stretch(l.a), stretch(l.b), stretch(p));
+    let d0 = -l.chord / (8.0 * std::f64::consts::PI)
+        * (f[0] * normal[0] + f[1] * normal[1] + f[2] * normal[2]);
+    if kr == 0.0 {
+        return C::new(d0, 0.0);
+    }
+    // The receiving point in the line's frame.
+    let rel = [p[0] - l.mid[0], p[1] - l.mid[1], p[2] - l.mid[2]];
+    let (cg, sg) = (l.gamma.cos(), l.gamma.sin());
+    let xb = rel[0];
+    let yb = rel[1] * cg + rel[2] * sg;
+    let mut zb = -rel[1] * sg + rel[2] * cg;
+    if zb.abs() < 1e-8 * l.e {
+        zb = 0.0;
+    }
+    let dg = gamma_r - l.gamma;
+    let (cd, sd) = (dg.cos(), dg.sin());
+    // The incremental numerators at η = −e, −e/2, 0, e/2, e.
+    let mut p1 = [C::new(0.0, 0.0); 5];
+    let mut p2 = [C::new(0.0, 0.0); 5];
+    for (s, eta) in [-1.0, -0.5, 0.0, 0.5, 1.0].iter().enumerate() {
+        let eta = eta * l.e;
+        let x0 = xb - eta * l.tan_sweep;
+        let y0 = yb - eta;
+        let z0 = zb;
+        let r1 = (y0 * y0 + z0 * z0).sqrt();
+        let (k1, k2, k10, k20) = numerators(x0, r1, mach, kr);
+        p1[s] = (k1 - k10) * cd;
+        p2[s] = (k2 - k20) * (z0 * (z0 * cd - y0 * sd));
+    }
+    let (c1, c2) = match approximation {
+        Approximation::Parabolic => (parabolic(&p1), parabolic(&p2)),
+        Approximation::Quartic => (quartic(&p1), quartic(&p2)),
+    };
+    let (yt, zt) = (yb / l.e, zb / l.e);
+    let (g, h) = line_integrals(yt, zt, zb != 0.0);
+    let mut d1 = C::new(0.0, 0.0);
+    let mut d2 = C::new(0.0, 0.0);
+    for m in 0..5 {
+        d1 += c1[m] * g[m];
+        d2 += c2[m] * h[m];
+    }
+    let scale = l.chord / (8.0 * std::f64::consts::PI);
+    C::new(d0, 0.0) + scale * (d1 / l.e + d2 / l.e.powi(3))
+}
+
+/// The monomial coefficients of the parabola through the samples at s = −1, 0, 1.
+fn parabolic(p: &[C; 5]) -> [C; 5] {
+    let c0 = p[2];
+    [
+        c0,
+        0.5 * (p[4] - p[0]),
+        0.5 * (p[4] + p[0]) - c0,
+        C::new(0.0, 0.0),
+        C::new(0.0, 0.0),
+    ]
+}
+
+/// The monomial coefficients in s = η/e of the quartic through the five samples at
+/// s = −1, −1/2, 0, 1/2, 1.
+fn quartic(p: &[C; 5]) -> [C; 5] {
+    let c0 = p[2];
+    let e1 = 0.5 * (p[4] + p[0]) - c0;
+    let e2 = 0.5 * (p[3] + p[1]) - c0;
+    let o1 = 0.5 * (p[4] - p[0]);
+    let o2 = 0.5 * (p[3] - p[1]);
+    let c4 = 4.0 * (e1 - 4.0 * e2) / 3.0;
+    let c2 = e1 - c4;
+    let c3 = 4.0 * (o1 - 2.0 * o2) / 3.0;
+    let c1 = o1 - c3;
+    [c0, c1, c2, c3, c4]
+}
+
+/// G_m = ∫₋₁¹ s^m/((s − y)² + z²) ds and H_m = ∫₋₁¹ s^m/((s − y)² + z²)² ds, m = 0…4: in closed
+/// form near the line (the planar G by its finite part), by Gauss–Legendre away from it.
+fn line_integrals(y: f64, z: f64, nonplanar: bool) -> ([f64; 5], [f64; 5]) {
+    let dist = if y.abs() <= 1.0 {
+        z.abs()
+    } else {
+        ((y.abs() - 1.0).powi(2) + z * z).sqrt()
+    };
+    if dist > 0.25 {
+        return gauss_integrals(y, z, if dist > 1.0 { 16 } else { 48 });
+    }
+    line_integrals_closed(y, z, nonplanar)
+}
+
+fn line_integrals_closed(y: f64, z: f64, nonplanar: bool) -> ([f64; 5], [f64; 5]) {
+    let z2 = z * z;
+    let (t1, t2) = (-1.0 - y, 1.0 - y);
+    // J_m = ∫ t^m/(t² + z²) dt, L_m = ∫ t^m/(t² + z²)² dt over [t1, t2].
+    let mut j = [0.0; 5];
+    let mut l = [0.0; 5];
+    if z == 0.0 {
+        j[0] = -1.0 / t2 + 1.0 / t1;
+        j[1] = (t2 / t1).abs().ln();
+    } else {
+        let az = z.abs();
+        j[0] = ((t2 / az).atan() - (t1 / az).atan()) / az;
+        j[1] = 0.5 * ((t2 * t2 + z2) / (t1 * t1 + z2)).ln();
+    }
+    for m in 2..5 {
+        let p = (m - 1) as i32;
+        j[m] = (t2.powi(p) - t1.powi(p)) / p as f64 - z2 * j[m - 2];
+    }
+    if nonplanar && z != 0.0 {
+        let az = z.abs();
+        let f0 = |t: f64| t / (2.0 * z2 * (t * t + z2)) + (t / az).atan() / (2.0 * z2 * az);
+        l[0] = f0(t2) - f0(t1);
+        l[1] = -0.5 / (t2 * t2 + z2) + 0.5 / (t1 * t1 + z2);
+        for m in 2..5 {
+            l[m] = j[m - 2] - z2 * l[m - 2];
+        }
+    }
+    // Back from t = s − y to s: s^m = Σ C(m, q) y^(m−q) t^q.
+    let binom = [
+        [1.0, 0.0, 0.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0, 0.0, 0.0],
+        [1.0, 2.0, 1.0, 0.0, 0.0],
+        [1.0, 3.0, 3.0, 1.0, 0.0],
+        [1.0, 4.0, 6.0, 4.0, 1.0],
+    ];
+    let mut g = [0.0; 5];
+    let mut h = [0.0; 5];
+    for m in 0..5 {
+        for q in 0..=m {
+            let c = binom[m][q] * y.powi((m - q) as i32);
+            g[m] += c * j[q];
+            h[m] += c * l[q];
+        }
+    }
+    (g, h)
+}
+
+fn gauss_integrals(y: f64, z: f64, n: usize) -> ([f64; 5], [f64; 5]) {
+    let (x, w) = gauss_legendre(n);
+    let mut g = [0.0; 5];
+    let mut h = [0.0; 5];
+    for (s, wk) in x.iter().zip(&w) {
+        let d = (s - y) * (s - y) + z * z;
+        let mut pw = 1.0;
+        for m in 0..5 {
+            g[m] += wk * pw / d;
+            h[m] += wk * pw / (d * d);
+            pw *= s;
+        }
+    }
+    (g, h)
+}
+
+/// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton on P_n).
+fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n {
+        let mut t = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, t);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * t * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let dp = n as f64 * (t * p1 - p0) / (t * t - 1.0);
+            let dt = p1 / dp;
+            t -= dt;
+            if dt.abs() < 1e-15 {
+                let (mut q0, mut q1) = (1.0, t);
+                for k in 2..=n {
+                    let q2 = ((2 * k - 1) as f64 * t * q1 - (k - 1) as f64 * q0) / k as f64;
+                    q0 = q1;
+                    q1 = q2;
+                }
+                let dq = n as f64 * (t * q1 - q0) / (t * t - 1.0);
+                x[i] = t;
+                w[i] = 2.0 / ((1.0 - t * t) * dq * dq);
+                break;
+            }
+        }
+    }
+    (x, w)
+}
+
+/// 4π v/Γ at `p` of a horseshoe vortex: from +∞ down the x-axis to `a`, bound from `a` to `b`, and
+/// from `b` back to +∞ (Katz & Plotkin, eq. 10.115 and the semi-infinite limit).
+fn horseshoe(a: Vec3, b: Vec3, p: Vec3) -> Vec3 {
+    let seg = |p1: Vec3, p2: Vec3| -> Vec3 {
+        let r1 = [p[0] - p1[0], p[1] - p1[1], p[2] - p1[2]];
+        let r2 = [p[0] - p2[0], p[1] - p2[1], p[2] - p2[2]];
+        let c = cross3(r1, r2);
+        let c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        let (n1, n2) = (len(r1), len(r2));
+        if c2 <= 1e-20 * (n1 * n2).powi(2) || n1 == 0.0 || n2 == 0.0 {
+            return [0.0; 3];
+        }
+        let r0 = [p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]];
+        let f = (r0[0] * (r1[0] / n1 - r2[0] / n2)
+            + r0[1] * (r1[1] / n1 - r2[1] / n2)
+            + r0[2] * (r1[2] / n1 - r2[2] / n2))
+            / c2;
+        [c[0] * f, c[1] * f, c[2] * f]
+    };
+    // Semi-infinite leg leaving `q` along +x: (x̂ × r)(1 + x̂·r/|r|)/|x̂ × r|².
+    let leg = |q: Vec3| -> Vec3 {
+        let r = [p[0] - q[0], p[1] - q[1], p[2] - q[2]];
+        let c = [0.0, -r[2], r[1]];
+        let c2 = r[1] * r[1] + r[2] * r[2];
+        let n = len(r);
+        if c2 <= 1e-20 * n * n || n == 0.0 {
+            return [0.0; 3];
+        }
+        let f = (1.0 + r[0] / n) / c2;
+        [c[0] * f, c[1] * f, c[2] * f]
+    };
+    let (bound, out, inn) = (seg(a, b), leg(b), leg(a));
+    [
+        bound[0] + out[0] - inn[0],
+        bound[1] + out[1] - inn[1],
+        bound[2] + out[2] - inn[2],
+    ]
+}
+
+fn cross3(a: Vec3, b: Vec3) -> Vec3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn len(a: Vec3) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_form_and_gauss_line_integrals_agree() {
+        for &(y, z, nonplanar) in &[
+            (1.3, 0.0, false),
+            (0.2, 0.3, true),
+            (-1.4, 0.1, true),
+            (2.5, 0.0, false),
+        ] {
+            let (g1, h1) = line_integrals_closed(y, z, nonplanar);
+            let (g2, h2) = gauss_integrals(y, z, 400);
+            for m in 0..5 {
+                assert!(
+                    (g1[m] - g2[m]).abs() < 1e-9 * (1.0 + g2[m].abs()),
+                    "G{m}({y}, {z}): {} vs {}",
+                    g1[m],
+                    g2[m]
+                );
+                if nonplanar {
+                    assert!(
+                        (h1[m] - h2[m]).abs() < 1e-8 * (1.0 + h2[m].abs()),
+                        "H{m}({y}, {z}): {} vs {}",
+                        h1[m],
+                        h2[m]
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The kernel of the subsonic oscillating lifting surface: Landahl's planar and nonplanar parts
+//! K1, K2 with the integrals I1, I2 of Laschka's exponential approximation (Rodden, Giesing &
+//! Kalman 1971; Blair 1992, §§ 8–9).
+
+use num_complex::Complex64 as C;
+
+/// Laschka's 11 coefficients: 1 − u/√(1+u²) ≈ Σ aₙ e^(−n c u), c = 0.372 (Blair 1992, p. 89).
+const A: [f64; 11] = [
+    0.241_861_98,
+    -2.791_802_7,
+    24.991_079,
+    -111.591_96,
+    271.435_49,
+    -305.752_88,
+    -41.183_630,
+    545.985_37,
+    -644.781_55,
+    328.727_55,
+    -64.279_511,
+];
+const CL: f64 = 0.372;
+
+/// I1 = ∫_u^∞ e^(−iku)/(1+u²)^(3/2) du and I2 = ∫_u^∞ e^(−iku)/(1+u²)^(5/2) du for u ≥ 0, by
+/// parts from f(u) = 1 − u/√(1+u²) ≈ Σ aₙ e^(−ncu): I1 = e^(−iku)[f − ik S1],
+/// 3 I2 = 2 I1 − e^(−iku) u/(1+u²)^(3/2) + ik e^(−iku) [u f + S1 − ik S2],
+/// S1 = Σ aₙ e^(−ncu)/pₙ, S2 = Σ aₙ e^(−ncu)(u/pₙ + 1/pₙ²), pₙ = nc + ik.
+fn integrals_positive(u: f64, k: f64) -> (C, C) {
+    let ik = C::new(0.0, k);
+    let (mut s1, mut s2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+    for (n, a) in A.iter().enumerate() {
+        let nc = (n as f64 + 1.0) * CL;
+        let e = a * (-nc * u).exp();
+        let p = C::new(nc, k);
+        let inv = 1.0 / p;
+        s1 += e * inv;
+        s2 += e * (u * inv + inv * inv);
+    }
+    let q = (1.0 + u * u).sqrt();
+    let f = 1.0 - u / q;
+    let phase = C::new(0.0, -k * u).exp();
+    let i1 = phase * (f - ik * s1);
+    let i2 = (2.0 * i1 - phase * (u / (q * q * q)) + ik * phase * (u * f + s1 - ik * s2)) / 3.0;
+    (i1, i2)
+}
+
+/// I1 and I2 for any u: for u < 0, I(u) = 2 Re I(0) − conj I(−u) (the integrands are even).
+pub fn integrals(u: f64, k: f64) -> (C, C) {
+    if u >= 0.0 {
+        return integrals_positive(u, k);
+    }
+    let (a1, a2) = integrals_positive(0.0, k);
+    let (b1, b2) = integrals_positive(-u, k);
+    (2.0 * a1.re - b1.conj(), 2.0 * a2.re - b2.conj())
+}
+
+/// Landahl's kernel numerators at the offset (x0, r1) from a doublet, Mach M, ω/V = `kr` (per
+/// length): K1 e^(−iωx0/V) and K2 e^(−iωx0/V), and their steady values K10, K20.
+/// K1 = −I1 − (M r1/R) e^(−ik1u1)/√(1+u1²),
+/// K2 = 3 I2 + ik1 (M² r1²/R²) e^(−ik1u1)/√(1+u1²)
+///      + (M r1/R) [(1+u1²) β² r1²/R² + 2 + M r1 u1/R] e^(−ik1u1)/(1+u1²)^(3/2),
+/// with β² = 1 − M², R = √(x0² + β² r1²), k1 = ω r1/V, u1 = (M R − x0)/(β² r1).
+pub fn numerators(x0: f64, r1: f64, mach: f64, kr: f64) -> (C, C, f64, f64) {
+    let b2 = 1.0 - mach * mach;
+    let r = (x0 * x0 + b2 * r1 * r1).sqrt();
+    let k10 = -1.0 - x0 / r;
+    let k20 = 2.0 + (x0 / r) * (2.0 + b2 * r1 * r1 / (r * r));
+    if r1 <= 1e-12 * r.max(1e-300) {
+        // On the line of the doublet: the limits for r1 → 0 (u1 → ±∞).
+        let (k1, k2) = if x0 > 0.0 {
+            (C::new(-2.0, 0.0), C::new(4.0, 0.0))
+        } else {
+            (C::new(0.0, 0.0), C::new(0.0, 0.0))
+        };
+        let shift = C::new(0.0, -kr * x0).exp();
+        return (k1 * shift, k2 * shift, k10, k20);
+    }
+    let k1r = kr * r1;
+    let u1 = (mach * r - x0) / (b2 * r1);
+    let (i1, i2) = integrals(u1, k1r);
+    let q2 = 1.0 + u1 * u1;
+    let q = q2.sqrt();
+    let e = C::new(0.0, -k1r * u1).exp();
+    let mr = mach * r1 / r;
+    let k1 = -i1 - mr * e / q;
+    let k2 = 3.0 * i2
+        + C::new(0.0, k1r) * (mr * mr) * e / q
+        + mr * (q2 * b2 * r1 * r1 / (r * r) + 2.0 + mach * r1 * u1 / r) * e / (q2 * q);
+    let shift = C::new(0.0, -kr * x0).exp();
+    (k1 * shift, k2 * shift, k10, k20)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ∫_u^∞ e^(−iks)/(1+s²)^p ds by substitution s = u + t/(1 − t) and Gauss–Legendre.
+    fn quad(u: f64, k: f64, p: f64) -> C {
+        let n = 4000;
+        let mut sum = C::new(0.0, 0.0);
+        for i in 0..n {
+            let t = (i as f64 + 0.5) / n as f64;
+            let s = u + t / (1.0 - t);
+            let ds = 1.0 / ((1.0 - t) * (1.0 - t)) / n as f64;
+            sum += C::new(0.0, -k * s).exp() / (1.0 + s * s).powf(p) * ds;
+        }
+        sum
+    }
+
+    #[test]
+    fn laschka_integrals_against_quadrature() {
+        for &(u, k) in &[
+            (0.0, 0.0),
+            (0.3, 0.5),
+            (2.0, 1.5),
+            (-1.2, 0.8),
+            (5.0, 0.1),
+            (-4.0, 2.0),
+        ] {
+            let (i1, i2) = integrals(u, k);
+            let (q1, q2) = (quad(u, k, 1.5), quad(u, k, 2.5));
+            // Laschka's fit of f is good to 4e-4; I2, which also integrates u·f, to a few 1e-3
+            // (the same approximation as Nastran's; Rodden, Giesing & Kalman 1971, eq. A.8).
+            assert!((i1 - q1).norm() < 2e-3, "I1({u}, {k}) = {i1} vs {q1}");
+            assert!((i2 - q2).norm() < 5e-3, "I2({u}, {k}) = {i2} vs {q2}");
+        }
+    }
+
+    #[test]
+    fn steady_limit_of_the_kernel() {
+        for &(x0, r1, m) in &[(0.3, 0.2, 0.0), (-0.5, 0.7, 0.5), (2.0, 0.1, 0.8)] {
+            let (k1, k2, k10, k20) = numerators(x0, r1, m, 0.0);
+            // The Laschka fit limits the agreement to its accuracy.
+            assert!(
+                (k1.re - k10).abs() < 2e-3 && k1.im.abs() < 1e-12,
+                "{k1} vs {k10}"
+            );
+            assert!(
+                (k2.re - k20).abs() < 6e-3 && k2.im.abs() < 1e-12,
+                "{k2} vs {k20}"
+            );
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! The boxes of the CAERO1 panels: corners, the doublet line at the quarter chord, the control
+//! point at three quarters of the chord at mid-span, chord, area and normal, in the aerodynamic
+//! coordinate system (AERO/AEROS ACSID: x along the flow).
+
+use aeroflutter_bulk::{Deck, Diagnostic};
+use aeroflutter_model::coord::{cross, norm, sub, CoordSys, Vec3};
+use aeroflutter_model::Model;
+
+/// One doublet-lattice box.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroBox {
+    /// Box ID: the panel's EID plus the box's index in it (Nastran's numbering, chordwise first).
+    pub id: i32,
+    /// The CAERO1 EID.
+    pub panel: i32,
+    /// Interference group: boxes of different groups do not see each other.
+    pub igid: i32,
+    /// Corners: inboard leading edge, outboard leading edge, outboard trailing edge, inboard trailing edge.
+    pub corners: [Vec3; 4],
+    /// The doublet line at the quarter chord, inboard end A to outboard end B.
+    pub a: Vec3,
+    pub b: Vec3,
+    /// The control point: three quarters of the chord at mid-span.
+    pub control: Vec3,
+    /// The chord at mid-span, Δx.
+    pub chord: f64,
+    pub area: f64,
+    /// Unit normal (x × the spanwise edge): +z for a panel spanning +y.
+    pub normal: Vec3,
+}
+
+/// The divisions of a panel edge: NSPAN equal ones, or the AEFACT of LSPAN (fractions 0 … 1).
+fn divisions(
+    deck: &Deck,
+    n: i32,
+    list: i32,
+    name: &str,
+    loc_err: &dyn Fn(String) -> Diagnostic,
+) -> Result<Vec<f64>, Diagnostic> {
+    if n > 0 {
+        return Ok((0..=n).map(|i| i as f64 / n as f64).collect());
+    }
+    let Some(f) = deck.bulk.aefacts.iter().find(|a| a.sid == list) else {
+        return Err(loc_err(format!("{name} = {list}: no AEFACT {list}")));
+    };
+    let v = &f.values;
+    let ok = v.len() >= 2
+        && v.windows(2).all(|w| w[1] > w[0])
+        && (v[0]).abs() < 1e-9
+        && (v[v.len() - 1] - 1.0).abs() < 1e-9;
+    if !ok {
+        return Err(loc_err(format!(
+            "AEFACT {list} ({name}): the divisions must rise from 0.0 to 1.0"
+        )));
+    }
+    Ok(v.clone())
+}
+
+/// Every box of every CAERO1, in the aerodynamic system `acs` (basic when None).
+pub fn caero1_boxes(
+    deck: &Deck,
+    model: &Model,
+    acs: Option<&CoordSys>,
+) -> Result<Vec<AeroBox>, Vec<Diagnostic>> {
+    let mut boxes = Vec::new();
+    let mut errors = Vec::new();
+    for e in &deck.bulk.caero1s {
+        let file = deck.file(e.loc).to_string();
+        let label = format!("CAERO1 {}", e.eid);
+        let err = |msg: String| Diagnostic::error(&file, e.loc.line, label.clone(), msg);
+        let cp = match e.cp {
+            0 => None,
+            c => match model.coords.get(&c) {
+                Some(cs) => Some(cs),
+                None => continue, // reported by the model's reference check
+            },
+        };
+        let to_aero = |p: Vec3| -> Vec3 {
+            let b = cp.map_or(p, |cs| cs.to_basic(p));
+            acs.map_or(b, |a| a.rect_from_basic(b))
+        };
+        // The chords run along the aerodynamic x-axis from points 1 and 4.
+        let p1 = to_aero([e.x1, e.y1, e.z1]);
+        let p4 = to_aero([e.x4, e.y4, e.z4]);
+        let (c1, c4) = (e.x12, e.x43);
+        let span = divisions(deck, e.nspan, e.lspan, "LSPAN", &err);
+        let chord = divisions(deck, e.nchord, e.lchord, "LCHORD", &err);
+        let (span, chord) = match (span, chord) {
+            (Ok(s), Ok(c)) => (s, c),
+            (a, b) => {
+                errors.extend(a.err());
+                errors.extend(b.err());
+                continue;
+            }
+        };
+        let edge = sub(p4, p1);
+        if (edge[1] * edge[1] + edge[2] * edge[2]).sqrt() <= 1e-12 * norm(edge).max(1e-300) {
+            errors.push(err(
+                "points 1 and 4 coincide in the y-z plane: the panel has no span".into(),
+            ));
+            continue;
+        }
+        if c1 < 0.0 || c4 < 0.0 || c1 + c4 <= 0.0 {
+            errors.push(err(format!(
+                "the chords X12 = {c1} and X43 = {c4} must be ≥ 0 and not both 0"
+            )));
+            continue;
+        }
+        let normal = {
+            let n = cross([1.0, 0.0, 0.0], edge);
+            let l = norm(n);
+            [n[0] / l, n[1] / l, n[2] / l]
+        };
+        // A point at span fraction s and chord fraction c.
+        let at = |s: f64, c: f64| -> Vec3 {
+            let le = [
+                p1[0] + s * edge[0],
+                p1[1] + s * edge[1],
+                p1[2] + s * edge[2],
+            ];
+            let ch = c1 + s * (c4 - c1);
+            [le[0] + c * ch, le[1], le[2]]
+        };
+        let mut index = 0;
+        for sw in span.windows(2) {
+            for cw in chord.windows(2) {
+                let (s0, s1, cc0, cc1) = (sw[0], sw[1], cw[0], cw[1]);
+                let corners = [at(s0, cc0), at(s1, cc0), at(s1, cc1), at(s0, cc1)];
+                let q = |s: f64| at(s, cc0 + 0.25 * (cc1 - cc0));
+                let sm = 0.5 * (s0 + s1);
+                let chord_mid = (cc1 - cc0) * (c1 + sm * (c4 - c1));
+                let width = norm(sub(at(s1, 0.0), at(s0, 0.0)));
+                let (ch0, ch1) = (
+                    (cc1 - cc0) * (c1 + s0 * (c4 - c1)),
+                    (cc1 - cc0) * (c1 + s1 * (c4 - c1)),
+                );
+                // Trapezoid area: the two chords times the width normal to the flow.
+                let yz_width = ((edge[1] * edge[1] + edge[2] * edge[2]).sqrt()) * (s1 - s0);
+                let area = 0.5 * (ch0 + ch1) * yz_width;
+                if area <= 0.0 || width <= 0.0 || chord_mid <= 0.0 {
+                    errors.push(err(format!(
+                        "box {} has zero area (a zero chord or span division)",
+                        e.eid + index
+                    )));
+                    index += 1;
+                    continue;
+                }
+                boxes.push(AeroBox {
+                    id: e.eid + index,
+                    panel: e.eid,
+                    igid: e.igid,
+                    corners,
+                    a: q(s0),
+                    b: q(s1),
+                    control: at(sm, cc0 + 0.75 * (cc1 - cc0)),
+                    chord: chord_mid,
+                    area,
+                    normal,
+                });
+                index += 1;
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(boxes)
+    } else {
+        Err(errors)
+    }
+}

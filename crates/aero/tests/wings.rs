@@ -1,0 +1,167 @@
+//! Lift of flat rectangular wings against the reference values of `../shared/validation/aero`
+//! (PanelAero on the same box layout; Richardson-extrapolated lifting-surface slopes).
+
+use aeroflutter_aero::dlm::{ajj, Approximation, Matrix, Symmetry};
+use aeroflutter_aero::panels::{caero1_boxes, AeroBox};
+use faer::prelude::Solve;
+use faer::Mat;
+use num_complex::Complex64 as C;
+
+/// A flat rectangular wing of chord 1 and span 2 (full span, along y), `ns` × `nc` boxes.
+fn wing(ns: usize, nc: usize) -> Vec<AeroBox> {
+    let deck = format!(
+        "BEGIN BULK\nPAERO1,1\nCAERO1,1000,1,0,{ns},{nc},,,1\n,0.,-1.,0.,1.,0.,1.,0.,1.\nENDDATA\n"
+    );
+    let d = aeroflutter_bulk::read_str("wing.bdf", &deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let (model, diags) = aeroflutter_model::build(&d);
+    let model = model.unwrap_or_else(|| panic!("{diags:?}"));
+    caero1_boxes(&d, &model, None).unwrap()
+}
+
+/// C_L = Σ Δcp A / S for a uniform normalwash w/V = 1 (per radian of incidence).
+fn lift(boxes: &[AeroBox], a: &Matrix) -> C {
+    let n = a.n;
+    let m = Mat::<C>::from_fn(n, n, |i, j| a.get(i, j));
+    let rhs = Mat::<C>::from_fn(n, 1, |_, _| C::new(1.0, 0.0));
+    let dcp = m.partial_piv_lu().solve(&rhs);
+    let s: f64 = boxes.iter().map(|b| b.area).sum();
+    (0..n).map(|i| dcp[(i, 0)] * boxes[i].area).sum::<C>() / s
+}
+
+#[test]
+fn steady_lift_slope_of_an_aspect_ratio_2_wing() {
+    let boxes = wing(20, 10);
+    assert_eq!(boxes.len(), 200);
+    let area: f64 = boxes.iter().map(|b| b.area).sum();
+    assert!((area - 2.0).abs() < 1e-12);
+    let cl0 = lift(
+        &boxes,
+        &ajj(&boxes, 0.0, 0.0, Symmetry::None, Approximation::Quartic).unwrap(),
+    );
+    let cl5 = lift(
+        &boxes,
+        &ajj(&boxes, 0.5, 0.0, Symmetry::None, Approximation::Quartic).unwrap(),
+    );
+    eprintln!("CLα 20×10: M 0 {cl0}, M 0.5 {cl5} (PanelAero 2.5749, 2.6994)");
+    assert!(
+        (cl0.re - 2.5749).abs() < 2e-3 && cl0.im.abs() < 1e-12,
+        "{cl0}"
+    );
+    assert!((cl5.re - 2.6994).abs() < 2e-3, "{cl5}");
+}
+
+#[test]
+fn unsteady_lift_of_an_aspect_ratio_2_wing() {
+    // k = ωc/(2V) = 0.5 with c = 1: ω/V = 1. PanelAero with the parabolic numerator:
+    // 2.610 + 1.066i on 20 × 10 boxes, 2.574 + 1.063i on 40 × 20.
+    for ((ns, nc), want) in [
+        ((20, 10), C::new(2.610, 1.066)),
+        ((40, 20), C::new(2.574, 1.063)),
+    ] {
+        let boxes = wing(ns, nc);
+        let par = lift(
+            &boxes,
+            &ajj(&boxes, 0.5, 1.0, Symmetry::None, Approximation::Parabolic).unwrap(),
+        );
+        let quart = lift(
+            &boxes,
+            &ajj(&boxes, 0.5, 1.0, Symmetry::None, Approximation::Quartic).unwrap(),
+        );
+        eprintln!("{ns}×{nc}: parabolic {par}, quartic {quart}");
+        assert!((par - want).norm() < 1.5e-3, "{par} vs {want}");
+        // The two approximations of the numerator converge together as the boxes shrink.
+        let gap = (par - quart).norm();
+        let limit = if ns == 20 { 1.2e-2 } else { 6e-3 };
+        assert!(gap < limit, "{ns}×{nc}: {par} vs {quart}");
+    }
+}
+
+#[test]
+fn symmetric_half_wing_equals_the_full_wing() {
+    // The half span 0 … 1 with its mirror image (SYMXZ = 1) lifts as the whole wing.
+    let full = wing(20, 10);
+    let half: Vec<AeroBox> = full
+        .iter()
+        .filter(|b| b.control[1] > 0.0)
+        .cloned()
+        .collect();
+    for kr in [0.0, 1.0] {
+        let a = lift(
+            &full,
+            &ajj(&full, 0.5, kr, Symmetry::None, Approximation::Quartic).unwrap(),
+        );
+        let b = lift(
+            &half,
+            &ajj(&half, 0.5, kr, Symmetry::Symmetric, Approximation::Quartic).unwrap(),
+        );
+        assert!((a - b).norm() < 1e-9 * a.norm(), "k {kr}: {a} vs {b}");
+    }
+}
+
+#[test]
+fn blair_three_by_three_benchmark() {
+    // Blair (WL-TR-92-3028, app. B/C): a rectangular half-wing of aspect ratio 2 (chord 12, half
+    // span 12) in 3 × 3 boxes with its mirror image, M = 0.5, k = ωb/V = 1 with b = 6, normalwash
+    // w/V = −i: C_L = −2.5038 + 2.8433i, |C_L| = 3.7901 at 131.35°, in Blair's sign of the
+    // normalwash, the opposite of Nastran's. These figures are quoted at second hand (see the
+    // validation README); the like-for-like PanelAero checks above hold to 1e-3. Ours lies 3.9%
+    // lower in magnitude and 0.8° in phase: checked here within 5% and 2°.
+    let deck =
+        "BEGIN BULK\nPAERO1,1\nCAERO1,1000,1,0,3,3,,,1\n,0.,0.,0.,12.,0.,12.,0.,12.\nENDDATA\n";
+    let d = aeroflutter_bulk::read_str("blair.bdf", deck, None);
+    let (model, _) = aeroflutter_model::build(&d);
+    let boxes = caero1_boxes(&d, &model.unwrap(), None).unwrap();
+    let a = ajj(
+        &boxes,
+        0.5,
+        1.0 / 6.0,
+        Symmetry::Symmetric,
+        Approximation::Parabolic,
+    )
+    .unwrap();
+    let n = a.n;
+    let m = Mat::<C>::from_fn(n, n, |i, j| a.get(i, j));
+    let rhs = Mat::<C>::from_fn(n, 1, |_, _| C::new(0.0, -1.0));
+    let dcp = m.partial_piv_lu().solve(&rhs);
+    let s: f64 = boxes.iter().map(|b| b.area).sum();
+    let cl = (0..n).map(|i| dcp[(i, 0)] * boxes[i].area).sum::<C>() / s;
+    let cl = -cl;
+    eprintln!("Blair 3×3: {cl} (−2.5038 + 2.8433i)");
+    assert!((cl.norm() / 3.7901 - 1.0).abs() < 0.05, "{cl}");
+    assert!((cl.arg().to_degrees() - 131.347).abs() < 2.0, "{cl}");
+}
+
+#[test]
+fn supersonic_mach_is_refused() {
+    let boxes = wing(2, 2);
+    let e = ajj(&boxes, 1.2, 0.1, Symmetry::None, Approximation::Quartic).unwrap_err();
+    assert!(e.contains("subsonic"), "{e}");
+}
+
+#[test]
+fn bad_panels_are_refused_with_their_card() {
+    // Span divisions that do not rise from 0 to 1: the model's check names the CAERO1 and field.
+    let deck = "BEGIN BULK\nPAERO1,1\nCAERO1,1000,1,0,,2,7,,1\n,0.,0.,0.,1.,0.,1.,0.,1.\nAEFACT,7,0.,.6,.4,1.\nENDDATA\n";
+    let d = aeroflutter_bulk::read_str("bad.bdf", deck, None);
+    let (model, diags) = aeroflutter_model::build(&d);
+    assert!(model.is_none());
+    assert!(
+        diags
+            .iter()
+            .any(|e| e.to_string().contains("CAERO1 1000, field 7 (LSPAN)")),
+        "{diags:?}"
+    );
+    // A panel whose points 1 and 4 differ only along x has no span.
+    let deck = "BEGIN BULK\nPAERO1,1\nCAERO1,2000,1,0,2,2,,,1\n,0.,0.,0.,1.,1.,0.,0.,1.\nENDDATA\n";
+    let d = aeroflutter_bulk::read_str("bad.bdf", deck, None);
+    let (model, diags) = aeroflutter_model::build(&d);
+    let model = model.unwrap_or_else(|| panic!("{diags:?}"));
+    let errs = caero1_boxes(&d, &model, None).unwrap_err();
+    let text: Vec<String> = errs.iter().map(ToString::to_string).collect();
+    assert!(
+        text.iter()
+            .any(|t| t.contains("CAERO1 2000") && t.contains("no span")),
+        "{text:?}"
+    );
+}
