@@ -3,7 +3,7 @@
 //! oscillatory increment by the quartic approximation of the kernel numerator over each doublet
 //! line (Rodden, Taylor & McIntosh 1998).
 
-use crate::kernel::numerators;
+use crate::kernel::numerators_with;
 use crate::panels::AeroBox;
 use aeroflutter_model::coord::Vec3;
 use num_complex::Complex64 as C;
@@ -157,6 +157,8 @@ fn influence(
     }
     let dg = gamma_r - l.gamma;
     let (cd, sd) = (dg.cos(), dg.sin());
+    // T2 ∝ z0: the nonplanar part vanishes between boxes in one plane.
+    let nonplanar = zb != 0.0;
     // The incremental numerators at η = −e, −e/2, 0, e/2, e.
     let mut p1 = [C::new(0.0, 0.0); 5];
     let mut p2 = [C::new(0.0, 0.0); 5];
@@ -166,16 +168,18 @@ fn influence(
         let y0 = yb - eta;
         let z0 = zb;
         let r1 = (y0 * y0 + z0 * z0).sqrt();
-        let (k1, k2, k10, k20) = numerators(x0, r1, mach, kr);
+        let (k1, k2, k10, k20) = numerators_with(x0, r1, mach, kr, nonplanar);
         p1[s] = (k1 - k10) * cd;
-        p2[s] = (k2 - k20) * (z0 * (z0 * cd - y0 * sd));
+        if nonplanar {
+            p2[s] = (k2 - k20) * (z0 * (z0 * cd - y0 * sd));
+        }
     }
     let (c1, c2) = match approximation {
         Approximation::Parabolic => (parabolic(&p1), parabolic(&p2)),
         Approximation::Quartic => (quartic(&p1), quartic(&p2)),
     };
     let (yt, zt) = (yb / l.e, zb / l.e);
-    let (g, h) = line_integrals(yt, zt, zb != 0.0);
+    let (g, h) = line_integrals(yt, zt, nonplanar);
     let mut d1 = C::new(0.0, 0.0);
     let mut d2 = C::new(0.0, 0.0);
     for m in 0..5 {
@@ -222,7 +226,14 @@ fn line_integrals(y: f64, z: f64, nonplanar: bool) -> ([f64; 5], [f64; 5]) {
         ((y.abs() - 1.0).powi(2) + z * z).sqrt()
     };
     if dist > 0.25 {
-        return gauss_integrals(y, z, if dist > 1.0 { 16 } else { 48 });
+        let points = if dist > 3.0 {
+            8
+        } else if dist > 1.0 {
+            16
+        } else {
+            48
+        };
+        return gauss_integrals(y, z, points, nonplanar);
     }
     line_integrals_closed(y, z, nonplanar)
 }
@@ -274,21 +285,34 @@ fn line_integrals_closed(y: f64, z: f64, nonplanar: bool) -> ([f64; 5], [f64; 5]
     (g, h)
 }
 
-fn gauss_integrals(y: f64, z: f64, n: usize) -> ([f64; 5], [f64; 5]) {
-    let (x, w) = gauss_legendre(n);
+fn gauss_integrals(y: f64, z: f64, n: usize, nonplanar: bool) -> ([f64; 5], [f64; 5]) {
+    let rule = match n {
+        8 => &*RULE8,
+        16 => &*RULE16,
+        48 => &*RULE48,
+        _ => unreachable!("Gauss rules of 8, 16 and 48 points"),
+    };
     let mut g = [0.0; 5];
     let mut h = [0.0; 5];
-    for (s, wk) in x.iter().zip(&w) {
+    for (s, wk) in rule.0.iter().zip(&rule.1) {
         let d = (s - y) * (s - y) + z * z;
+        let (a, b) = (wk / d, wk / (d * d));
         let mut pw = 1.0;
         for m in 0..5 {
-            g[m] += wk * pw / d;
-            h[m] += wk * pw / (d * d);
+            g[m] += a * pw;
+            if nonplanar {
+                h[m] += b * pw;
+            }
             pw *= s;
         }
     }
     (g, h)
 }
+
+type Rule = (Vec<f64>, Vec<f64>);
+static RULE8: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_legendre(8));
+static RULE16: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_legendre(16));
+static RULE48: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_legendre(48));
 
 /// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton on P_n).
 fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -378,6 +402,34 @@ fn len(a: Vec3) -> f64 {
 mod tests {
     use super::*;
 
+    fn gauss_integrals_n(y: f64, z: f64, n: usize) -> ([f64; 5], [f64; 5]) {
+        let (x, w) = gauss_legendre(n);
+        let mut g = [0.0; 5];
+        let mut h = [0.0; 5];
+        for (s, wk) in x.iter().zip(&w) {
+            let d = (s - y) * (s - y) + z * z;
+            for m in 0..5 {
+                g[m] += wk * s.powi(m as i32) / d;
+                h[m] += wk * s.powi(m as i32) / (d * d);
+            }
+        }
+        (g, h)
+    }
+
+    #[test]
+    fn gauss_rules_in_use_are_exact_enough() {
+        for &(y, z) in &[(3.3f64, 0.0f64), (0.0, 1.2), (-1.6, 0.4), (0.3, 0.26)] {
+            let dist: f64 = if y.abs() <= 1.0 { z } else { ((y.abs() - 1.0).powi(2) + z * z).sqrt() };
+            let n = if dist > 3.0 { 8 } else if dist > 1.0 { 16 } else { 48 };
+            let (g1, h1) = gauss_integrals(y, z, n, true);
+            let (g2, h2) = gauss_integrals_n(y, z, 400);
+            for m in 0..5 {
+                assert!((g1[m] - g2[m]).abs() < 1e-10 * (1.0 + g2[m].abs()), "G{m}({y}, {z})");
+                assert!((h1[m] - h2[m]).abs() < 1e-9 * (1.0 + h2[m].abs()), "H{m}({y}, {z})");
+            }
+        }
+    }
+
     #[test]
     fn closed_form_and_gauss_line_integrals_agree() {
         for &(y, z, nonplanar) in &[
@@ -387,7 +439,7 @@ mod tests {
             (2.5, 0.0, false),
         ] {
             let (g1, h1) = line_integrals_closed(y, z, nonplanar);
-            let (g2, h2) = gauss_integrals(y, z, 400);
+            let (g2, h2) = gauss_integrals_n(y, z, 400);
             for m in 0..5 {
                 assert!(
                     (g1[m] - g2[m]).abs() < 1e-9 * (1.0 + g2[m].abs()),

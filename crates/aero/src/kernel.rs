@@ -27,9 +27,13 @@ const CL: f64 = 0.372;
 fn integrals_positive(u: f64, k: f64) -> (C, C) {
     let ik = C::new(0.0, k);
     let (mut s1, mut s2) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+    // e^(−ncu) = (e^(−cu))ⁿ: one exponential for the eleven terms.
+    let base = (-CL * u).exp();
+    let mut pow = 1.0;
     for (n, a) in A.iter().enumerate() {
         let nc = (n as f64 + 1.0) * CL;
-        let e = a * (-nc * u).exp();
+        pow *= base;
+        let e = a * pow;
         let p = C::new(nc, k);
         let inv = 1.0 / p;
         s1 += e * inv;
@@ -60,6 +64,11 @@ pub fn integrals(u: f64, k: f64) -> (C, C) {
 ///      + (M r1/R) [(1+u1²) β² r1²/R² + 2 + M r1 u1/R] e^(−ik1u1)/(1+u1²)^(3/2),
 /// with β² = 1 − M², R = √(x0² + β² r1²), k1 = ω r1/V, u1 = (M R − x0)/(β² r1).
 pub fn numerators(x0: f64, r1: f64, mach: f64, kr: f64) -> (C, C, f64, f64) {
+    numerators_with(x0, r1, mach, kr, true)
+}
+
+/// [`numerators`], skipping K2 (returned as zero) when `nonplanar` is false.
+pub fn numerators_with(x0: f64, r1: f64, mach: f64, kr: f64, nonplanar: bool) -> (C, C, f64, f64) {
     let b2 = 1.0 - mach * mach;
     let r = (x0 * x0 + b2 * r1 * r1).sqrt();
     let k10 = -1.0 - x0 / r;
@@ -82,10 +91,13 @@ pub fn numerators(x0: f64, r1: f64, mach: f64, kr: f64) -> (C, C, f64, f64) {
     let e = C::new(0.0, -k1r * u1).exp();
     let mr = mach * r1 / r;
     let k1 = -i1 - mr * e / q;
+    let shift = C::new(0.0, -kr * x0).exp();
+    if !nonplanar {
+        return (k1 * shift, C::new(0.0, 0.0), k10, k20);
+    }
     let k2 = 3.0 * i2
         + C::new(0.0, k1r) * (mr * mr) * e / q
         + mr * (q2 * b2 * r1 * r1 / (r * r) + 2.0 + mach * r1 * u1 / r) * e / (q2 * q);
-    let shift = C::new(0.0, -kr * x0).exp();
     (k1 * shift, k2 * shift, k10, k20)
 }
 

@@ -5,3 +5,79 @@
 pub mod dlm;
 pub mod kernel;
 pub mod panels;
+
+use aeroflutter_bulk::{Deck, Diagnostic};
+use aeroflutter_model::Model;
+
+/// The reference values of the deck's AERO (or AEROS) card: semichord b = REFC/2, the x-z symmetry
+/// and the aerodynamic coordinate system.
+#[derive(Debug, Clone, Copy)]
+pub struct Reference {
+    pub semichord: f64,
+    pub symmetry: dlm::Symmetry,
+    pub acsid: i32,
+}
+
+/// AERO (for flutter) or else AEROS; an error naming the card when neither is there or SYMXY is set.
+pub fn reference(deck: &Deck) -> Result<Reference, Diagnostic> {
+    let file = deck.files[0].clone();
+    let sym = |s: i32| match s {
+        0 => dlm::Symmetry::None,
+        s if s > 0 => dlm::Symmetry::Symmetric,
+        _ => dlm::Symmetry::Antisymmetric,
+    };
+    let (refc, symxz, symxy, acsid, loc, name) = if let Some(a) = deck.bulk.aeros.first() {
+        (a.refc, a.symxz, a.symxy, a.acsid, a.loc, "AERO")
+    } else if let Some(a) = deck.bulk.aeross.first() {
+        (a.refc, a.symxz, a.symxy, a.acsid, a.loc, "AEROS")
+    } else {
+        return Err(Diagnostic::error(
+            &file,
+            0,
+            "AERO",
+            "the deck has no AERO or AEROS card (reference chord, symmetry)",
+        ));
+    };
+    if symxy != 0 {
+        return Err(Diagnostic::error(
+            deck.file(loc),
+            loc.line,
+            name,
+            "SYMXY (ground effect, x-y plane symmetry) is not supported yet",
+        ));
+    }
+    Ok(Reference {
+        semichord: 0.5 * refc,
+        symmetry: sym(symxz),
+        acsid,
+    })
+}
+
+/// The boxes and AJJ of the deck's CAERO1 panels at Mach `mach` and reduced frequency
+/// k = ωb/V (b = REFC/2).
+pub fn deck_ajj(
+    deck: &Deck,
+    model: &Model,
+    mach: f64,
+    k: f64,
+    approximation: dlm::Approximation,
+) -> Result<(Vec<panels::AeroBox>, dlm::Matrix), Vec<Diagnostic>> {
+    let r = reference(deck).map_err(|e| vec![e])?;
+    let acs = match r.acsid {
+        0 => None,
+        c => model.coords.get(&c),
+    };
+    if deck.bulk.caero1s.is_empty() {
+        return Err(vec![Diagnostic::error(
+            &deck.files[0],
+            0,
+            "CAERO1",
+            "the deck has no CAERO1 panels",
+        )]);
+    }
+    let boxes = panels::caero1_boxes(deck, model, acs)?;
+    let file = deck.files[0].clone();
+    let a = dlm::ajj(&boxes, mach, k / r.semichord, r.symmetry, approximation)
+        .map_err(|m| vec![Diagnostic::error(&file, 0, "DLM", m)])?;
+    Ok((boxes, a))
+}

@@ -41,6 +41,26 @@ enum Command {
         #[arg(long, default_value = ".")]
         out: PathBuf,
     },
+    /// The doublet-lattice AIC of the deck's CAERO1 panels, AJJ (w/V = AJJ·Δcp, Nastran's
+    /// convention), at one Mach number and reduced frequency k = ωb/V (b = REFC/2 of AERO), as a
+    /// complex128 NumPy file.
+    Aic {
+        deck: PathBuf,
+        #[arg(long)]
+        mach: f64,
+        /// Reduced frequency k = ωb/V.
+        #[arg(long)]
+        kfreq: f64,
+        /// Output file (.npy).
+        #[arg(long)]
+        out: PathBuf,
+        /// The parabolic approximation of the kernel numerator instead of the quartic.
+        #[arg(long)]
+        parabolic: bool,
+        /// Write the generalized aerodynamic forces Q_hh instead (needs splines: not yet).
+        #[arg(long)]
+        qhh: bool,
+    },
     /// Read a deck and write it back (INCLUDEs merged) in one field format.
     Write {
         deck: PathBuf,
@@ -92,6 +112,14 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             })
         }
         Command::Run { deck, out } => run_deck(&deck, &out),
+        Command::Aic {
+            deck,
+            mach,
+            kfreq,
+            out,
+            parabolic,
+            qhh,
+        } => aic(&deck, mach, kfreq, &out, parabolic, qhh),
         Command::Write {
             deck,
             format,
@@ -124,6 +152,61 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             })
         }
     }
+}
+
+/// `aeroflutter aic`: AJJ of the deck at (M, k) to a .npy file.
+fn aic(
+    path: &std::path::Path,
+    mach: f64,
+    k: f64,
+    out: &std::path::Path,
+    parabolic: bool,
+    qhh: bool,
+) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    if qhh {
+        eprintln!("aeroflutter: --qhh: the generalized aerodynamic forces need the splines, which are not implemented yet");
+        return Ok(ExitCode::from(1));
+    }
+    let deck = aeroflutter_bulk::read_file(path)?;
+    let (model, diags) = aeroflutter_model::build(&deck);
+    let errors: Vec<String> = deck
+        .errors()
+        .chain(diags.iter().filter(|d| d.is_error()))
+        .map(ToString::to_string)
+        .collect();
+    if !errors.is_empty() {
+        for e in &errors {
+            eprintln!("{e}");
+        }
+        eprintln!("aeroflutter: {} errors in the deck; nothing was run", errors.len());
+        return Ok(ExitCode::from(1));
+    }
+    let model = model.expect("a deck without errors has a model");
+    let approximation = if parabolic {
+        aeroflutter_aero::dlm::Approximation::Parabolic
+    } else {
+        aeroflutter_aero::dlm::Approximation::Quartic
+    };
+    let start = std::time::Instant::now();
+    let (boxes, a) = match aeroflutter_aero::deck_ajj(&deck, &model, mach, k, approximation) {
+        Ok(x) => x,
+        Err(errs) => {
+            for e in &errs {
+                eprintln!("{e}");
+            }
+            return Ok(ExitCode::from(1));
+        }
+    };
+    let took = start.elapsed().as_secs_f64();
+    let re_im: Vec<(f64, f64)> = a.a.iter().map(|c| (c.re, c.im)).collect();
+    std::fs::write(out, aeroflutter_reports::npy_complex128(a.n, a.n, &re_im))?;
+    println!(
+        "AJJ of {} boxes at M = {mach}, k = {k} ({:.2} s) -> {}",
+        boxes.len(),
+        took,
+        out.display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn run_deck(

@@ -328,3 +328,24 @@ mod tests {
         assert_eq!(fortran_e(0.0, 6), "0.0");
     }
 }
+
+/// A complex matrix as a NumPy `.npy` file (format 1.0, `<c16`, C order): `re_im` holds the
+/// real and imaginary parts of each entry, row by row.
+pub fn npy_complex128(rows: usize, cols: usize, re_im: &[(f64, f64)]) -> Vec<u8> {
+    assert_eq!(re_im.len(), rows * cols);
+    let mut header =
+        format!("{{'descr': '<c16', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+    // Magic (6) + version (2) + header length (2) + header, padded to a multiple of 64, '\n' last.
+    let unpadded = 10 + header.len() + 1;
+    header.push_str(&" ".repeat((64 - unpadded % 64) % 64));
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + 16 * re_im.len());
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    for (re, im) in re_im {
+        out.extend_from_slice(&re.to_le_bytes());
+        out.extend_from_slice(&im.to_le_bytes());
+    }
+    out
+}
