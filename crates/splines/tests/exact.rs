@@ -1,0 +1,86 @@
+//! Splines reproduce the motions they must reproduce exactly: a plane for the plate spline, a
+//! rigid heave, roll and pitch for the beam spline.
+
+use aeroflutter_aero::panels::caero1_boxes;
+use aeroflutter_splines::{box_maps, load_point};
+
+fn setup(spline: &str, grids: &str) -> (aeroflutter_bulk::Deck, aeroflutter_model::Model) {
+    let deck = format!(
+        "BEGIN BULK\nPAERO1,1\nCAERO1,1000,1,0,4,3,,,1\n,0.,0.,0.,1.,0.,2.,0.,1.\n{grids}{spline}ENDDATA\n"
+    );
+    let d = aeroflutter_bulk::read_str("s.bdf", &deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let (m, diags) = aeroflutter_model::build(&d);
+    let m = m.unwrap_or_else(|| panic!("{diags:?}"));
+    (d, m)
+}
+
+#[test]
+fn plate_spline_is_exact_on_a_plane() {
+    // Grids scattered over the panel, T3 = 1 + 2x − 3y: every box gets it, and the slope 2.
+    let mut grids = String::new();
+    let pts = [(0.1, 0.2), (0.9, 0.1), (0.5, 1.0), (0.2, 1.8), (0.8, 1.9), (0.4, 0.6), (0.7, 1.4)];
+    for (i, (x, y)) in pts.iter().enumerate() {
+        grids += &format!("GRID,{},,{x},{y},0.\n", i + 1);
+    }
+    grids += "SET1,10,1,THRU,7\n";
+    let (d, m) = setup("SPLINE1,100,1000,1000,1011,10\n", &grids);
+    let boxes = caero1_boxes(&d, &m, None).unwrap();
+    let ids: Vec<i32> = m.grids.iter().map(|g| g.id).collect();
+    let maps = box_maps(&d, &m, &boxes, &ids, None).unwrap();
+    let mut u = vec![0.0; 6 * ids.len()];
+    for (i, g) in m.grids.iter().enumerate() {
+        u[6 * i + 2] = 1.0 + 2.0 * g.x[0] - 3.0 * g.x[1];
+    }
+    let field = |x: f64, y: f64| 1.0 + 2.0 * x - 3.0 * y;
+    for (b, map) in boxes.iter().zip(&maps) {
+        let (zl, zc, sc) = map.apply(&u);
+        let l = load_point(b);
+        assert!((zl - field(l[0], l[1])).abs() < 1e-9, "box {}: {zl}", b.id);
+        assert!((zc - field(b.control[0], b.control[1])).abs() < 1e-9);
+        assert!((sc - 2.0).abs() < 1e-9, "slope {sc}");
+    }
+}
+
+#[test]
+fn beam_spline_carries_heave_roll_and_pitch() {
+    // Grids on the y-axis (the spline axis of CID 0) with T3 = h + r y, R1 = r, R2 = θ: a box
+    // point (x, y) moves z = h + r y − x θ, with ∂z/∂x = −θ.
+    let mut grids = String::new();
+    for i in 0..5 {
+        grids += &format!("GRID,{},,0.25,{},0.\n", i + 1, 0.5 * i as f64);
+    }
+    grids += "SET1,10,1,THRU,5\n";
+    // The axis through x = 0.25: a CORD2R shifted there.
+    let (d, m) = setup(
+        "SPLINE2,100,1000,1000,1011,10,0.,1.,5\n,0.,0.\nCORD2R,5,,.25,0.,0.,.25,0.,1.\n,1.25,0.,0.\n",
+        &grids,
+    );
+    let boxes = caero1_boxes(&d, &m, None).unwrap();
+    let ids: Vec<i32> = m.grids.iter().map(|g| g.id).collect();
+    let maps = box_maps(&d, &m, &boxes, &ids, None).unwrap();
+    let (h, r, th) = (0.3, -0.2, 0.05);
+    let mut u = vec![0.0; 6 * ids.len()];
+    for (i, g) in m.grids.iter().enumerate() {
+        u[6 * i + 2] = h + r * g.x[1];
+        u[6 * i + 3] = r;
+        u[6 * i + 4] = th;
+    }
+    for (b, map) in boxes.iter().zip(&maps) {
+        let (zl, zc, sc) = map.apply(&u);
+        let l = load_point(b);
+        let z = |p: [f64; 3]| h + r * p[1] - (p[0] - 0.25) * th;
+        assert!((zl - z(l)).abs() < 1e-9, "box {}: {zl} vs {}", b.id, z(l));
+        assert!((zc - z(b.control)).abs() < 1e-9);
+        assert!((sc + th).abs() < 1e-9, "slope {sc}");
+    }
+}
+
+#[test]
+fn a_box_without_a_spline_is_an_error() {
+    let (d, m) = setup("SPLINE1,100,1000,1000,1003,10\n", "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,2.,0.\nSET1,10,1,2,3\n");
+    let boxes = caero1_boxes(&d, &m, None).unwrap();
+    let ids: Vec<i32> = m.grids.iter().map(|g| g.id).collect();
+    let e = box_maps(&d, &m, &boxes, &ids, None).unwrap_err();
+    assert!(e.iter().any(|x| x.to_string().contains("is not on any spline")), "{e:?}");
+}
