@@ -419,13 +419,29 @@ mod tests {
     #[test]
     fn gauss_rules_in_use_are_exact_enough() {
         for &(y, z) in &[(3.3f64, 0.0f64), (0.0, 1.2), (-1.6, 0.4), (0.3, 0.26)] {
-            let dist: f64 = if y.abs() <= 1.0 { z } else { ((y.abs() - 1.0).powi(2) + z * z).sqrt() };
-            let n = if dist > 3.0 { 8 } else if dist > 1.0 { 16 } else { 48 };
+            let dist: f64 = if y.abs() <= 1.0 {
+                z
+            } else {
+                ((y.abs() - 1.0).powi(2) + z * z).sqrt()
+            };
+            let n = if dist > 3.0 {
+                8
+            } else if dist > 1.0 {
+                16
+            } else {
+                48
+            };
             let (g1, h1) = gauss_integrals(y, z, n, true);
             let (g2, h2) = gauss_integrals_n(y, z, 400);
             for m in 0..5 {
-                assert!((g1[m] - g2[m]).abs() < 1e-10 * (1.0 + g2[m].abs()), "G{m}({y}, {z})");
-                assert!((h1[m] - h2[m]).abs() < 1e-9 * (1.0 + h2[m].abs()), "H{m}({y}, {z})");
+                assert!(
+                    (g1[m] - g2[m]).abs() < 1e-10 * (1.0 + g2[m].abs()),
+                    "G{m}({y}, {z})"
+                );
+                assert!(
+                    (h1[m] - h2[m]).abs() < 1e-9 * (1.0 + h2[m].abs()),
+                    "H{m}({y}, {z})"
+                );
             }
         }
     }

@@ -3,6 +3,7 @@
 //! McIntosh 1998), in Nastran's convention w_j/V = Σ_k AJJ_jk Δcp_k.
 
 pub mod dlm;
+pub mod gaf;
 pub mod kernel;
 pub mod panels;
 

@@ -165,3 +165,36 @@ fn bad_panels_are_refused_with_their_card() {
         "{text:?}"
     );
 }
+
+#[test]
+fn generalized_forces_of_heave_and_pitch() {
+    use aeroflutter_aero::gaf::{qhh, ModeOnBoxes};
+    // Rigid heave z = 1 and pitch about the leading edge z = −x (nose up): at k = 0 the lift of
+    // pitch is C_Lα S, heave makes none; at k > 0 heave is damped (Im Q_hh < 0).
+    let boxes = wing(20, 10);
+    let heave = ModeOnBoxes {
+        z_load: vec![1.0; boxes.len()],
+        z_control: vec![1.0; boxes.len()],
+        slope_control: vec![0.0; boxes.len()],
+    };
+    let pitch = ModeOnBoxes {
+        z_load: boxes.iter().map(|b| -0.5 * (b.a[0] + b.b[0])).collect(),
+        z_control: boxes.iter().map(|b| -b.control[0]).collect(),
+        slope_control: vec![-1.0; boxes.len()],
+    };
+    let modes = [heave, pitch];
+    let a0 = ajj(&boxes, 0.0, 0.0, Symmetry::None, Approximation::Quartic).unwrap();
+    let q0 = qhh(&boxes, &modes, &a0, 0.0);
+    let s = 2.0;
+    assert!(
+        (q0[1] - C::new(2.5749 * s, 0.0)).norm() < 2e-3 * s,
+        "{}",
+        q0[1]
+    );
+    assert!(q0[0].norm() < 1e-12, "{}", q0[0]);
+    let a1 = ajj(&boxes, 0.0, 0.2, Symmetry::None, Approximation::Quartic).unwrap();
+    let q1 = qhh(&boxes, &modes, &a1, 0.2);
+    assert!(q1[0].im < 0.0, "{}", q1[0]);
+    // The steady pitching moment about the leading edge: the centre of pressure aft of it.
+    assert!(q0[3].re < 0.0 && q0[3].re > -0.5 * q0[1].re, "{}", q0[3]);
+}

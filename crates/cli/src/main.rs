@@ -57,7 +57,8 @@ enum Command {
         /// The parabolic approximation of the kernel numerator instead of the quartic.
         #[arg(long)]
         parabolic: bool,
-        /// Write the generalized aerodynamic forces Q_hh instead (needs splines: not yet).
+        /// Write the generalized aerodynamic forces Q_hh instead (modes × modes: the normal modes
+        /// of the deck's first subcase, splined onto the boxes).
         #[arg(long)]
         qhh: bool,
     },
@@ -163,10 +164,6 @@ fn aic(
     parabolic: bool,
     qhh: bool,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
-    if qhh {
-        eprintln!("aeroflutter: --qhh: the generalized aerodynamic forces need the splines, which are not implemented yet");
-        return Ok(ExitCode::from(1));
-    }
     let deck = aeroflutter_bulk::read_file(path)?;
     let (model, diags) = aeroflutter_model::build(&deck);
     let errors: Vec<String> = deck
@@ -178,7 +175,10 @@ fn aic(
         for e in &errors {
             eprintln!("{e}");
         }
-        eprintln!("aeroflutter: {} errors in the deck; nothing was run", errors.len());
+        eprintln!(
+            "aeroflutter: {} errors in the deck; nothing was run",
+            errors.len()
+        );
         return Ok(ExitCode::from(1));
     }
     let model = model.expect("a deck without errors has a model");
@@ -198,12 +198,64 @@ fn aic(
         }
     };
     let took = start.elapsed().as_secs_f64();
-    let re_im: Vec<(f64, f64)> = a.a.iter().map(|c| (c.re, c.im)).collect();
-    std::fs::write(out, aeroflutter_reports::npy_complex128(a.n, a.n, &re_im))?;
+    if !qhh {
+        let re_im: Vec<(f64, f64)> = a.a.iter().map(|c| (c.re, c.im)).collect();
+        std::fs::write(out, aeroflutter_reports::npy_complex128(a.n, a.n, &re_im))?;
+        println!(
+            "AJJ of {} boxes at M = {mach}, k = {k} ({:.2} s) -> {}",
+            boxes.len(),
+            took,
+            out.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    // Q_hh: the modes of the first subcase, splined onto the boxes.
+    let sub = &deck.case.resolved_subcases()[0];
+    let modes = match aeroflutter_structure::normal_modes(&deck, &model, &sub.requests) {
+        Ok(m) => m,
+        Err(errs) => {
+            for e in &errs {
+                eprintln!("{e}");
+            }
+            eprintln!("aeroflutter: the normal modes failed, so Q_hh cannot be formed");
+            return Ok(ExitCode::from(1));
+        }
+    };
+    let reference = aeroflutter_aero::reference(&deck).map_err(|e| e.to_string())?;
+    let acs = match reference.acsid {
+        0 => None,
+        c => model.coords.get(&c),
+    };
+    let maps = match aeroflutter_splines::box_maps(&deck, &model, &boxes, &modes.grid_ids, acs) {
+        Ok(m) => m,
+        Err(errs) => {
+            for e in &errs {
+                eprintln!("{e}");
+            }
+            return Ok(ExitCode::from(1));
+        }
+    };
+    let on_boxes: Vec<aeroflutter_aero::gaf::ModeOnBoxes> = modes
+        .modes
+        .iter()
+        .map(|m| {
+            let mut o = aeroflutter_aero::gaf::ModeOnBoxes::default();
+            for map in &maps {
+                let (zl, zc, sc) = map.apply(&m.shape);
+                o.z_load.push(zl);
+                o.z_control.push(zc);
+                o.slope_control.push(sc);
+            }
+            o
+        })
+        .collect();
+    let q = aeroflutter_aero::gaf::qhh(&boxes, &on_boxes, &a, k / reference.semichord);
+    let h = on_boxes.len();
+    let re_im: Vec<(f64, f64)> = q.iter().map(|c| (c.re, c.im)).collect();
+    std::fs::write(out, aeroflutter_reports::npy_complex128(h, h, &re_im))?;
     println!(
-        "AJJ of {} boxes at M = {mach}, k = {k} ({:.2} s) -> {}",
+        "Q_hh of {h} modes over {} boxes at M = {mach}, k = {k} -> {}",
         boxes.len(),
-        took,
         out.display()
     );
     Ok(ExitCode::SUCCESS)

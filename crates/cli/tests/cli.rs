@@ -76,3 +76,85 @@ fn run_writes_the_eigenvalue_table_json_and_vtu() {
         "{err}"
     );
 }
+
+/// The (rows, cols) and the complex entries of a complex128 .npy written by `aic`.
+fn read_npy(path: &std::path::Path) -> (usize, usize, Vec<(f64, f64)>) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x93NUMPY\x01\x00");
+    let hl = u16::from_le_bytes([b[8], b[9]]) as usize;
+    let header = std::str::from_utf8(&b[10..10 + hl]).unwrap();
+    assert!(header.contains("'descr': '<c16'"), "{header}");
+    let shape = header.split("'shape': (").nth(1).unwrap();
+    let dims: Vec<usize> = shape
+        .split(')')
+        .next()
+        .unwrap()
+        .split(',')
+        .filter_map(|t| t.trim().parse().ok())
+        .collect();
+    let data: Vec<(f64, f64)> = b[10 + hl..]
+        .chunks(16)
+        .map(|c| {
+            (
+                f64::from_le_bytes(c[..8].try_into().unwrap()),
+                f64::from_le_bytes(c[8..].try_into().unwrap()),
+            )
+        })
+        .collect();
+    assert_eq!(data.len(), dims[0] * dims[1]);
+    (dims[0], dims[1], data)
+}
+
+#[test]
+fn aic_writes_ajj_and_qhh_as_npy() {
+    let dir = std::env::temp_dir().join(format!("aeroflutter-aic-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let ajj = dir.join("ajj.npy");
+    let deck = "examples/goland/goland_flutter.bdf";
+    let (code, out, err) = aeroflutter(&[
+        "aic",
+        deck,
+        "--mach",
+        "0.5",
+        "--kfreq",
+        "0.3",
+        "--out",
+        ajj.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (r, c, a) = read_npy(&ajj);
+    assert_eq!((r, c), (80, 80));
+    // The self-influence of a box is positive in Nastran's convention.
+    assert!((0..80).all(|i| a[i * 80 + i].0 > 0.0));
+    let qhh = dir.join("qhh.npy");
+    let (code, out, err) = aeroflutter(&[
+        "aic",
+        deck,
+        "--mach",
+        "0.0",
+        "--kfreq",
+        "0.1",
+        "--out",
+        qhh.to_str().unwrap(),
+        "--qhh",
+    ]);
+    assert_eq!(code, 0, "{out}{err}");
+    let (r, c, q) = read_npy(&qhh);
+    assert_eq!((r, c), (6, 6));
+    // First bending is damped by the air (Im Q11 < 0); torsion lifts the bending mode (Q12 > 0).
+    assert!(q[0].1 < 0.0 && q[1].0 > 0.0, "{q:?}");
+    // Supersonic Mach numbers are not for the doublet lattice method.
+    let (code, _, err) = aeroflutter(&[
+        "aic",
+        deck,
+        "--mach",
+        "1.2",
+        "--kfreq",
+        "0.1",
+        "--out",
+        ajj.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("subsonic"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

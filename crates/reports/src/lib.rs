@@ -316,19 +316,6 @@ pub fn vtu_modes(deck: &Deck, model: &Model, modes: &NormalModes) -> String {
     s
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fortran_style_reals() {
-        assert_eq!(fortran_e(2319.998, 6), "2.319998E+03");
-        assert_eq!(fortran_e(-1.421085e-13, 6), "-1.421085E-13");
-        assert_eq!(fortran_e(1.0, 6), "1.000000E+00");
-        assert_eq!(fortran_e(0.0, 6), "0.0");
-    }
-}
-
 /// A complex matrix as a NumPy `.npy` file (format 1.0, `<c16`, C order): `re_im` holds the
 /// real and imaginary parts of each entry, row by row.
 pub fn npy_complex128(rows: usize, cols: usize, re_im: &[(f64, f64)]) -> Vec<u8> {
@@ -348,4 +335,17 @@ pub fn npy_complex128(rows: usize, cols: usize, re_im: &[(f64, f64)]) -> Vec<u8>
         out.extend_from_slice(&im.to_le_bytes());
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fortran_style_reals() {
+        assert_eq!(fortran_e(2319.998, 6), "2.319998E+03");
+        assert_eq!(fortran_e(-1.421085e-13, 6), "-1.421085E-13");
+        assert_eq!(fortran_e(1.0, 6), "1.000000E+00");
+        assert_eq!(fortran_e(0.0, 6), "0.0");
+    }
 }

@@ -7,6 +7,9 @@
 //! the y-axis of CID, bending as an infinite beam (Green function |y − yᵢ|³/12, grid slopes R1 attached
 //! unless DTHX < 0) and twist as an infinite rod (|y − yᵢ|/2, grid rotations R2 attached unless DTHY < 0).
 
+// Matrix code reads best with the indices of the formulas it implements.
+#![allow(clippy::needless_range_loop)]
+
 use aeroflutter_aero::panels::AeroBox;
 use aeroflutter_bulk::{Deck, Diagnostic};
 use aeroflutter_model::coord::{dot, sub, Vec3};
@@ -57,7 +60,11 @@ pub fn box_maps(
     let mut maps: Vec<Option<BoxMap>> = vec![None; boxes.len()];
     let mut errors = Vec::new();
     let to_aero = |x: Vec3| acs.map_or(x, |a| a.rect_from_basic(x));
-    let dir_to_aero = |v: Vec3| acs.map_or(v, |a| [dot(v, a.axes[0]), dot(v, a.axes[1]), dot(v, a.axes[2])]);
+    let dir_to_aero = |v: Vec3| {
+        acs.map_or(v, |a| {
+            [dot(v, a.axes[0]), dot(v, a.axes[1]), dot(v, a.axes[2])]
+        })
+    };
     // The grids of a SETG: (g-set index of T1, position in aero, CD axes in aero).
     let grids_of = |setg: i32| -> Vec<(usize, Vec3, [Vec3; 3])> {
         let Some(set) = model.sets.get(&setg) else {
@@ -76,19 +83,29 @@ pub fn box_maps(
         let file = deck.file(s.loc).to_string();
         let err = |m: String| Diagnostic::error(&file, s.loc.line, format!("SPLINE1 {}", s.eid), m);
         if s.meth != "IPS" {
-            errors.push(err(format!("METH = {}: only IPS (the infinite plate spline) is supported yet", s.meth)));
+            errors.push(err(format!(
+                "METH = {}: only IPS (the infinite plate spline) is supported yet",
+                s.meth
+            )));
             continue;
         }
         let chosen: Vec<usize> = (0..boxes.len())
             .filter(|&j| boxes[j].panel == s.caero && (s.box1..=s.box2).contains(&boxes[j].id))
             .collect();
         if chosen.is_empty() {
-            errors.push(err(format!("boxes {} to {} are not boxes of CAERO1 {}", s.box1, s.box2, s.caero)));
+            errors.push(err(format!(
+                "boxes {} to {} are not boxes of CAERO1 {}",
+                s.box1, s.box2, s.caero
+            )));
             continue;
         }
         let grids = grids_of(s.setg);
         if grids.len() < 3 {
-            errors.push(err(format!("SET1 {} reaches {} grids; the plate spline needs at least 3 not in a line", s.setg, grids.len())));
+            errors.push(err(format!(
+                "SET1 {} reaches {} grids; the plate spline needs at least 3 not in a line",
+                s.setg,
+                grids.len()
+            )));
             continue;
         }
         // The panel's plane: x along the flow, y along the panel's span, z its normal.
@@ -96,14 +113,21 @@ pub fn box_maps(
         let origin = b0.corners[0];
         let ez = b0.normal;
         let ex = [1.0, 0.0, 0.0];
-        let ey = [ez[1] * ex[2] - ez[2] * ex[1], ez[2] * ex[0] - ez[0] * ex[2], ez[0] * ex[1] - ez[1] * ex[0]];
+        let ey = [
+            ez[1] * ex[2] - ez[2] * ex[1],
+            ez[2] * ex[0] - ez[0] * ex[2],
+            ez[0] * ex[1] - ez[1] * ex[0],
+        ];
         let plane = |p: Vec3| {
             let d = sub(p, origin);
             (dot(d, ex), dot(d, ey))
         };
         let pts: Vec<(f64, f64)> = grids.iter().map(|g| plane(g.1)).collect();
         let Some(ips) = Ips::new(&pts, s.dz) else {
-            errors.push(err(format!("the grids of SET1 {} lie on a line (or coincide): the plate spline is singular", s.setg)));
+            errors.push(err(format!(
+                "the grids of SET1 {} lie on a line (or coincide): the plate spline is singular",
+                s.setg
+            )));
             continue;
         };
         // The normal displacement of grid i: its T1..T3 along the panel normal.
@@ -139,7 +163,10 @@ pub fn box_maps(
             .filter(|&j| boxes[j].panel == s.caero && (s.id1..=s.id2).contains(&boxes[j].id))
             .collect();
         if chosen.is_empty() {
-            errors.push(err(format!("boxes {} to {} are not boxes of CAERO1 {}", s.id1, s.id2, s.caero)));
+            errors.push(err(format!(
+                "boxes {} to {} are not boxes of CAERO1 {}",
+                s.id1, s.id2, s.caero
+            )));
             continue;
         }
         let grids = grids_of(s.setg);
@@ -154,7 +181,10 @@ pub fn box_maps(
         };
         let (o, ax) = match cs {
             Some(c) => (to_aero(c.origin), c.axes.map(dir_to_aero)),
-            None => (to_aero([0.0; 3]), [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(dir_to_aero)),
+            None => (
+                to_aero([0.0; 3]),
+                [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]].map(dir_to_aero),
+            ),
         };
         let local = |p: Vec3| {
             let d = sub(p, o);
@@ -223,7 +253,10 @@ pub fn box_maps(
                 &deck.files[0],
                 0,
                 format!("CAERO1 {}", boxes[j].panel),
-                format!("box {} is not on any spline (SPLINE1/SPLINE2): its motion is unknown", boxes[j].id),
+                format!(
+                    "box {} is not on any spline (SPLINE1/SPLINE2): its motion is unknown",
+                    boxes[j].id
+                ),
             ));
             break;
         }
@@ -271,12 +304,21 @@ impl Ips {
             return None;
         }
         // A singular system (points on a line) shows as huge coefficients.
-        let big = c.col_iter().flat_map(|col| col.iter().map(|v| v.abs()).collect::<Vec<_>>()).fold(0.0, f64::max);
-        let scale = pts.iter().map(|p| p.0.abs().max(p.1.abs())).fold(1e-300, f64::max);
+        let big = c
+            .col_iter()
+            .flat_map(|col| col.iter().map(|v| v.abs()).collect::<Vec<_>>())
+            .fold(0.0, f64::max);
+        let scale = pts
+            .iter()
+            .map(|p| p.0.abs().max(p.1.abs()))
+            .fold(1e-300, f64::max);
         if big * scale.powi(2) > 1e12 * (n as f64) {
             return None;
         }
-        Some(Ips { pts: pts.to_vec(), c })
+        Some(Ips {
+            pts: pts.to_vec(),
+            c,
+        })
     }
 
     /// The weights of w (or ∂w/∂x) at (x, y) on the n input displacements.
@@ -336,7 +378,8 @@ impl Beam {
                 if slopes {
                     a[(i, n + j)] = gm(ys[i], ys[j]);
                     a[(n + i, j)] = dg(ys[i], ys[j]);
-                    a[(n + i, n + j)] = dgm(ys[i], ys[j]) + if i == j { dthx.unwrap_or(0.0) } else { 0.0 };
+                    a[(n + i, n + j)] =
+                        dgm(ys[i], ys[j]) + if i == j { dthx.unwrap_or(0.0) } else { 0.0 };
                 }
             }
             a[(i, nf)] = 1.0;
@@ -353,11 +396,18 @@ impl Beam {
         if !c.col_iter().all(|col| col.iter().all(|v| v.is_finite())) || (!slopes && n < 2) {
             return None;
         }
-        let big = c.col_iter().flat_map(|col| col.iter().map(|v| v.abs()).collect::<Vec<_>>()).fold(0.0, f64::max);
+        let big = c
+            .col_iter()
+            .flat_map(|col| col.iter().map(|v| v.abs()).collect::<Vec<_>>())
+            .fold(0.0, f64::max);
         if big > 1e14 {
             return None;
         }
-        Some(Beam { ys: ys.to_vec(), slopes, c })
+        Some(Beam {
+            ys: ys.to_vec(),
+            slopes,
+            c,
+        })
     }
 
     /// The weights of w(y) (or dw/dy) on the displacements and (when attached) the slopes.
@@ -367,9 +417,17 @@ impl Beam {
         let mut row = vec![0.0; nf + 2];
         for (i, &yi) in self.ys.iter().enumerate() {
             let t = y - yi;
-            row[i] = if d { t.abs() * t / 4.0 } else { t.abs().powi(3) / 12.0 };
+            row[i] = if d {
+                t.abs() * t / 4.0
+            } else {
+                t.abs().powi(3) / 12.0
+            };
             if self.slopes {
-                row[n + i] = if d { -t.abs() / 2.0 } else { -t.abs() * t / 4.0 };
+                row[n + i] = if d {
+                    -t.abs() / 2.0
+                } else {
+                    -t.abs() * t / 4.0
+                };
             }
         }
         if d {
@@ -399,7 +457,10 @@ struct Rod {
 impl Rod {
     fn new(ys: &[f64], dthy: Option<f64>) -> Option<Rod> {
         let Some(f) = dthy else {
-            return Some(Rod { ys: ys.to_vec(), c: None });
+            return Some(Rod {
+                ys: ys.to_vec(),
+                c: None,
+            });
         };
         let n = ys.len();
         let m = n + 1;
@@ -416,7 +477,10 @@ impl Rod {
         if !c.col_iter().all(|col| col.iter().all(|v| v.is_finite())) {
             return None;
         }
-        Some(Rod { ys: ys.to_vec(), c: Some(c) })
+        Some(Rod {
+            ys: ys.to_vec(),
+            c: Some(c),
+        })
     }
 
     /// The weights of θ(y) (or dθ/dy) on the grid rotations.
@@ -425,11 +489,19 @@ impl Rod {
         let n = self.ys.len();
         let mut row = vec![0.0; n + 1];
         for (i, &yi) in self.ys.iter().enumerate() {
-            row[i] = if d { 0.5 * (y - yi).signum() } else { (y - yi).abs() / 2.0 };
+            row[i] = if d {
+                0.5 * (y - yi).signum()
+            } else {
+                (y - yi).abs() / 2.0
+            };
         }
         if !d {
             row[n] = 1.0;
         }
-        Some((0..n).map(|j| (0..=n).map(|i| row[i] * c[(i, j)]).sum()).collect())
+        Some(
+            (0..n)
+                .map(|j| (0..=n).map(|i| row[i] * c[(i, j)]).sum())
+                .collect(),
+        )
     }
 }

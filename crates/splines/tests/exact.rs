@@ -19,7 +19,15 @@ fn setup(spline: &str, grids: &str) -> (aeroflutter_bulk::Deck, aeroflutter_mode
 fn plate_spline_is_exact_on_a_plane() {
     // Grids scattered over the panel, T3 = 1 + 2x − 3y: every box gets it, and the slope 2.
     let mut grids = String::new();
-    let pts = [(0.1, 0.2), (0.9, 0.1), (0.5, 1.0), (0.2, 1.8), (0.8, 1.9), (0.4, 0.6), (0.7, 1.4)];
+    let pts = [
+        (0.1, 0.2),
+        (0.9, 0.1),
+        (0.5, 1.0),
+        (0.2, 1.8),
+        (0.8, 1.9),
+        (0.4, 0.6),
+        (0.7, 1.4),
+    ];
     for (i, (x, y)) in pts.iter().enumerate() {
         grids += &format!("GRID,{},,{x},{y},0.\n", i + 1);
     }
@@ -78,9 +86,16 @@ fn beam_spline_carries_heave_roll_and_pitch() {
 
 #[test]
 fn a_box_without_a_spline_is_an_error() {
-    let (d, m) = setup("SPLINE1,100,1000,1000,1003,10\n", "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,2.,0.\nSET1,10,1,2,3\n");
+    let (d, m) = setup(
+        "SPLINE1,100,1000,1000,1003,10\n",
+        "GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nGRID,3,,0.,2.,0.\nSET1,10,1,2,3\n",
+    );
     let boxes = caero1_boxes(&d, &m, None).unwrap();
     let ids: Vec<i32> = m.grids.iter().map(|g| g.id).collect();
     let e = box_maps(&d, &m, &boxes, &ids, None).unwrap_err();
-    assert!(e.iter().any(|x| x.to_string().contains("is not on any spline")), "{e:?}");
+    assert!(
+        e.iter()
+            .any(|x| x.to_string().contains("is not on any spline")),
+        "{e:?}"
+    );
 }
