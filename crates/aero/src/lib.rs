@@ -6,6 +6,7 @@ pub mod dlm;
 pub mod gaf;
 pub mod kernel;
 pub mod panels;
+pub mod theodorsen;
 
 use aeroflutter_bulk::{Deck, Diagnostic};
 use aeroflutter_model::Model;
