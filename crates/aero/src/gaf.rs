@@ -39,3 +39,27 @@ pub fn qhh(boxes: &[AeroBox], modes: &[ModeOnBoxes], a: &Matrix, kr: f64) -> Vec
     }
     q
 }
+
+/// Q_hh of strip theory (CAERO4): on each strip of semichord b and width Δy, Theodorsen's section
+/// forces (k = ωb/V) for the plunge h = −z and pitch α = −∂z/∂x at its quarter chord (a = −½),
+/// L/q = 2πb (l_h h/b + l_α α), M/q = 2πb² (m_h h/b + m_α α), and their work on each mode:
+/// Q_rs = Σ Δy (L_s/q · z_r + M_s/q · α_r).
+pub fn qhh_strips(strips: &[AeroBox], modes: &[ModeOnBoxes], kr: f64) -> Vec<C> {
+    let h = modes.len();
+    let mut q = vec![C::new(0.0, 0.0); h * h];
+    for (j, st) in strips.iter().enumerate() {
+        let b = 0.5 * st.chord;
+        let dy = st.area / st.chord;
+        let [l_h, l_a, m_h, m_a] = crate::theodorsen::section(kr * b, -0.5);
+        for s in 0..h {
+            let (hs, al) = (-modes[s].z_control[j], -modes[s].slope_control[j]);
+            let lift = 2.0 * std::f64::consts::PI * b * (l_h * hs / b + l_a * al);
+            let moment = 2.0 * std::f64::consts::PI * b * b * (m_h * hs / b + m_a * al);
+            for r in 0..h {
+                let (zr, ar) = (modes[r].z_control[j], -modes[r].slope_control[j]);
+                q[r * h + s] += dy * (lift * zr + moment * ar);
+            }
+        }
+    }
+    q
+}

@@ -9,7 +9,10 @@ pub mod panels;
 pub mod theodorsen;
 
 use aeroflutter_bulk::{Deck, Diagnostic};
+
 use aeroflutter_model::Model;
+/// The complex numbers of the aerodynamic matrices.
+pub use num_complex::Complex64 as C64;
 
 /// The reference values of the deck's AERO (or AEROS) card: semichord b = REFC/2, the x-z symmetry
 /// and the aerodynamic coordinate system.
@@ -82,4 +85,40 @@ pub fn deck_ajj(
     let a = dlm::ajj(&boxes, mach, k / r.semichord, r.symmetry, approximation)
         .map_err(|m| vec![Diagnostic::error(&file, 0, "DLM", m)])?;
     Ok((boxes, a))
+}
+
+/// The strips of the deck's CAERO4 panels (strip theory), after checking that their PAERO4 asks
+/// for what is supported: the exact Theodorsen function (CIRC = 0), lift slope 2π (CLA = 0) and no
+/// control surfaces (CAOC = 0).
+pub fn deck_strips(deck: &Deck, model: &Model) -> Result<Vec<panels::AeroBox>, Vec<Diagnostic>> {
+    let r = reference(deck).map_err(|e| vec![e])?;
+    let acs = match r.acsid {
+        0 => None,
+        c => model.coords.get(&c),
+    };
+    let mut errors = Vec::new();
+    for e in &deck.bulk.caero4s {
+        let Some(p) = deck.bulk.paero4s.iter().find(|p| p.pid == e.pid) else {
+            continue; // a dangling PID is reported by the model's check
+        };
+        let mut refuse = |what: &str| {
+            errors.push(Diagnostic::error(
+                deck.file(p.loc),
+                p.loc.line,
+                format!("PAERO4 {}", p.pid),
+                format!("{what} is not supported yet (strip theory with Theodorsen's C(k), lift slope 2π, no control surface)"),
+            ))
+        };
+        if p.cla != 0 {
+            refuse("CLA ≠ 0 (a lift-curve slope correction)");
+        } else if p.circ != 0 {
+            refuse("CIRC ≠ 0 (an approximate circulation function)");
+        } else if p.strips.iter().any(|s| s[1] != 0.0) {
+            refuse("a control surface (CAOC ≠ 0)");
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    panels::caero4_strips(deck, model, acs)
 }

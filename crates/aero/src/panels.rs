@@ -56,6 +56,115 @@ fn divisions(
     Ok(v.clone())
 }
 
+/// The geometry of one panel card: its EID, group, CP system, points 1 and 4 and chords.
+struct PanelCard {
+    eid: i32,
+    igid: i32,
+    cp: i32,
+    p1: Vec3,
+    p4: Vec3,
+    c1: f64,
+    c4: f64,
+}
+
+/// The boxes of one panel over the span and chord divisions; `strips`: one box per strip with its
+/// control point at the quarter chord (strip theory's pitch axis).
+#[allow(clippy::too_many_arguments)]
+fn panel_boxes(
+    card: &PanelCard,
+    model: &Model,
+    acs: Option<&CoordSys>,
+    span: &[f64],
+    chord: &[f64],
+    strips: bool,
+    err: &dyn Fn(String) -> Diagnostic,
+    errors: &mut Vec<Diagnostic>,
+    boxes: &mut Vec<AeroBox>,
+) {
+    let cp = match card.cp {
+        0 => None,
+        c => match model.coords.get(&c) {
+            Some(cs) => Some(cs),
+            None => return, // reported by the model's reference check
+        },
+    };
+    let to_aero = |p: Vec3| -> Vec3 {
+        let b = cp.map_or(p, |cs| cs.to_basic(p));
+        acs.map_or(b, |a| a.rect_from_basic(b))
+    };
+    // The chords run along the aerodynamic x-axis from points 1 and 4.
+    let p1 = to_aero(card.p1);
+    let p4 = to_aero(card.p4);
+    let (c1, c4) = (card.c1, card.c4);
+    let edge = sub(p4, p1);
+    if (edge[1] * edge[1] + edge[2] * edge[2]).sqrt() <= 1e-12 * norm(edge).max(1e-300) {
+        errors.push(err(
+            "points 1 and 4 coincide in the y-z plane: the panel has no span".into(),
+        ));
+        return;
+    }
+    if c1 < 0.0 || c4 < 0.0 || c1 + c4 <= 0.0 {
+        errors.push(err(format!(
+            "the chords X12 = {c1} and X43 = {c4} must be ≥ 0 and not both 0"
+        )));
+        return;
+    }
+    let normal = {
+        let n = cross([1.0, 0.0, 0.0], edge);
+        let l = norm(n);
+        [n[0] / l, n[1] / l, n[2] / l]
+    };
+    // A point at span fraction s and chord fraction c.
+    let at = |s: f64, c: f64| -> Vec3 {
+        let le = [
+            p1[0] + s * edge[0],
+            p1[1] + s * edge[1],
+            p1[2] + s * edge[2],
+        ];
+        let ch = c1 + s * (c4 - c1);
+        [le[0] + c * ch, le[1], le[2]]
+    };
+    let mut index = 0;
+    for sw in span.windows(2) {
+        for cw in chord.windows(2) {
+            let (s0, s1, cc0, cc1) = (sw[0], sw[1], cw[0], cw[1]);
+            let corners = [at(s0, cc0), at(s1, cc0), at(s1, cc1), at(s0, cc1)];
+            let q = |s: f64| at(s, cc0 + 0.25 * (cc1 - cc0));
+            let sm = 0.5 * (s0 + s1);
+            let chord_mid = (cc1 - cc0) * (c1 + sm * (c4 - c1));
+            let (ch0, ch1) = (
+                (cc1 - cc0) * (c1 + s0 * (c4 - c1)),
+                (cc1 - cc0) * (c1 + s1 * (c4 - c1)),
+            );
+            // Trapezoid area: the two chords times the width normal to the flow.
+            let yz_width = (edge[1] * edge[1] + edge[2] * edge[2]).sqrt() * (s1 - s0);
+            let area = 0.5 * (ch0 + ch1) * yz_width;
+            if area <= 0.0 || chord_mid <= 0.0 {
+                errors.push(err(format!(
+                    "box {} has zero area (a zero chord or span division)",
+                    card.eid + index
+                )));
+                index += 1;
+                continue;
+            }
+            let control = if strips { 0.25 } else { 0.75 };
+            boxes.push(AeroBox {
+                id: card.eid + index,
+                panel: card.eid,
+                igid: card.igid,
+                corners,
+                a: q(s0),
+                b: q(s1),
+                control: at(sm, cc0 + control * (cc1 - cc0)),
+                chord: chord_mid,
+                area,
+                normal,
+            });
+            index += 1;
+        }
+    }
+}
+
 /// Every box of every CAERO1, in the aerodynamic system `acs` (basic when None).
 pub fn caero1_boxes(
     deck: &Deck,
@@ -68,21 +177,6 @@ pub fn caero1_boxes(
         let file = deck.file(e.loc).to_string();
         let label = format!("CAERO1 {}", e.eid);
         let err = |msg: String| Diagnostic::error(&file, e.loc.line, label.clone(), msg);
-        let cp = match e.cp {
-            0 => None,
-            c => match model.coords.get(&c) {
-                Some(cs) => Some(cs),
-                None => continue, // reported by the model's reference check
-            },
-        };
-        let to_aero = |p: Vec3| -> Vec3 {
-            let b = cp.map_or(p, |cs| cs.to_basic(p));
-            acs.map_or(b, |a| a.rect_from_basic(b))
-        };
-        // The chords run along the aerodynamic x-axis from points 1 and 4.
-        let p1 = to_aero([e.x1, e.y1, e.z1]);
-        let p4 = to_aero([e.x4, e.y4, e.z4]);
-        let (c1, c4) = (e.x12, e.x43);
         let span = divisions(deck, e.nspan, e.lspan, "LSPAN", &err);
         let chord = divisions(deck, e.nchord, e.lchord, "LCHORD", &err);
         let (span, chord) = match (span, chord) {
@@ -93,73 +187,74 @@ pub fn caero1_boxes(
                 continue;
             }
         };
-        let edge = sub(p4, p1);
-        if (edge[1] * edge[1] + edge[2] * edge[2]).sqrt() <= 1e-12 * norm(edge).max(1e-300) {
-            errors.push(err(
-                "points 1 and 4 coincide in the y-z plane: the panel has no span".into(),
-            ));
-            continue;
-        }
-        if c1 < 0.0 || c4 < 0.0 || c1 + c4 <= 0.0 {
-            errors.push(err(format!(
-                "the chords X12 = {c1} and X43 = {c4} must be ≥ 0 and not both 0"
-            )));
-            continue;
-        }
-        let normal = {
-            let n = cross([1.0, 0.0, 0.0], edge);
-            let l = norm(n);
-            [n[0] / l, n[1] / l, n[2] / l]
+        let card = PanelCard {
+            eid: e.eid,
+            igid: e.igid,
+            cp: e.cp,
+            p1: [e.x1, e.y1, e.z1],
+            p4: [e.x4, e.y4, e.z4],
+            c1: e.x12,
+            c4: e.x43,
         };
-        // A point at span fraction s and chord fraction c.
-        let at = |s: f64, c: f64| -> Vec3 {
-            let le = [
-                p1[0] + s * edge[0],
-                p1[1] + s * edge[1],
-                p1[2] + s * edge[2],
-            ];
-            let ch = c1 + s * (c4 - c1);
-            [le[0] + c * ch, le[1], le[2]]
-        };
-        let mut index = 0;
-        for sw in span.windows(2) {
-            for cw in chord.windows(2) {
-                let (s0, s1, cc0, cc1) = (sw[0], sw[1], cw[0], cw[1]);
-                let corners = [at(s0, cc0), at(s1, cc0), at(s1, cc1), at(s0, cc1)];
-                let q = |s: f64| at(s, cc0 + 0.25 * (cc1 - cc0));
-                let sm = 0.5 * (s0 + s1);
-                let chord_mid = (cc1 - cc0) * (c1 + sm * (c4 - c1));
-                let width = norm(sub(at(s1, 0.0), at(s0, 0.0)));
-                let (ch0, ch1) = (
-                    (cc1 - cc0) * (c1 + s0 * (c4 - c1)),
-                    (cc1 - cc0) * (c1 + s1 * (c4 - c1)),
-                );
-                // Trapezoid area: the two chords times the width normal to the flow.
-                let yz_width = ((edge[1] * edge[1] + edge[2] * edge[2]).sqrt()) * (s1 - s0);
-                let area = 0.5 * (ch0 + ch1) * yz_width;
-                if area <= 0.0 || width <= 0.0 || chord_mid <= 0.0 {
-                    errors.push(err(format!(
-                        "box {} has zero area (a zero chord or span division)",
-                        e.eid + index
-                    )));
-                    index += 1;
-                    continue;
-                }
-                boxes.push(AeroBox {
-                    id: e.eid + index,
-                    panel: e.eid,
-                    igid: e.igid,
-                    corners,
-                    a: q(s0),
-                    b: q(s1),
-                    control: at(sm, cc0 + 0.75 * (cc1 - cc0)),
-                    chord: chord_mid,
-                    area,
-                    normal,
-                });
-                index += 1;
+        panel_boxes(
+            &card,
+            model,
+            acs,
+            &span,
+            &chord,
+            false,
+            &err,
+            &mut errors,
+            &mut boxes,
+        );
+    }
+    if errors.is_empty() {
+        Ok(boxes)
+    } else {
+        Err(errors)
+    }
+}
+
+/// The strips of every CAERO4 (strip theory): one box per strip, its control point at the quarter
+/// chord of the mid-span section.
+pub fn caero4_strips(
+    deck: &Deck,
+    model: &Model,
+    acs: Option<&CoordSys>,
+) -> Result<Vec<AeroBox>, Vec<Diagnostic>> {
+    let mut boxes = Vec::new();
+    let mut errors = Vec::new();
+    for e in &deck.bulk.caero4s {
+        let file = deck.file(e.loc).to_string();
+        let label = format!("CAERO4 {}", e.eid);
+        let err = |msg: String| Diagnostic::error(&file, e.loc.line, label.clone(), msg);
+        let span = match divisions(deck, e.nspan, e.lspan, "LSPAN", &err) {
+            Ok(s) => s,
+            Err(d) => {
+                errors.push(d);
+                continue;
             }
-        }
+        };
+        let card = PanelCard {
+            eid: e.eid,
+            igid: 0,
+            cp: e.cp,
+            p1: [e.x1, e.y1, e.z1],
+            p4: [e.x4, e.y4, e.z4],
+            c1: e.x12,
+            c4: e.x43,
+        };
+        panel_boxes(
+            &card,
+            model,
+            acs,
+            &span,
+            &[0.0, 1.0],
+            true,
+            &err,
+            &mut errors,
+            &mut boxes,
+        );
     }
     if errors.is_empty() {
         Ok(boxes)

@@ -198,3 +198,56 @@ fn generalized_forces_of_heave_and_pitch() {
     // The steady pitching moment about the leading edge: the centre of pressure aft of it.
     assert!(q0[3].re < 0.0 && q0[3].re > -0.5 * q0[1].re, "{}", q0[3]);
 }
+
+#[test]
+fn strip_theory_gives_theodorsen_on_a_rigid_wing() {
+    use aeroflutter_aero::gaf::{qhh_strips, ModeOnBoxes};
+    use aeroflutter_aero::panels::caero4_strips;
+    // A rigid wing of chord 2 (b = 1) and span 10 in 10 strips, heave z = 1 and pitch about the
+    // quarter chord z = −(x − 0.5), at k = 0.5, against Theodorsen with C(0.5) from the shared
+    // table (0.5979360643 − 0.1507095032i) and BAH eqs. 5-310/5-311 for a = −½.
+    let deck = "BEGIN BULK\nPAERO4,1\nCAERO4,500,1,0,10\n,0.,0.,0.,2.,0.,10.,0.,2.\nENDDATA\n";
+    let d = aeroflutter_bulk::read_str("strip.bdf", deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let (model, diags) = aeroflutter_model::build(&d);
+    let model = model.unwrap_or_else(|| panic!("{diags:?}"));
+    let strips = caero4_strips(&d, &model, None).unwrap();
+    assert_eq!(strips.len(), 10);
+    let n = strips.len();
+    let heave = ModeOnBoxes {
+        z_load: vec![1.0; n],
+        z_control: vec![1.0; n],
+        slope_control: vec![0.0; n],
+    };
+    let pitch = ModeOnBoxes {
+        z_load: vec![0.0; n],
+        z_control: strips.iter().map(|s| -(s.control[0] - 0.5)).collect(),
+        slope_control: vec![-1.0; n],
+    };
+    let (k, b, span) = (0.5, 1.0, 10.0);
+    let q = qhh_strips(&strips, &[heave, pitch], k / b);
+    let c = C::new(0.597_936_064_3, -0.150_709_503_2);
+    let i = C::new(0.0, 1.0);
+    let a = -0.5;
+    // Heave h = −1 (down positive), pitch α = 1 (nose up).
+    let l_h = -k * k + 2.0 * i * k * c;
+    let l_a = i * k + a * k * k + 2.0 * c * (1.0 + i * k * (0.5 - a));
+    let m_h = -a * k * k + 2.0 * (a + 0.5) * i * k * c;
+    let m_a = -i * k * (0.5 - a)
+        + (0.125 + a * a) * k * k
+        + 2.0 * (a + 0.5) * c * (1.0 + i * k * (0.5 - a));
+    let two_pi = 2.0 * std::f64::consts::PI;
+    // Q[heave][heave] = span · L(h = −1)/q · 1; Q[pitch][pitch] = span · M(α = 1)/q · 1 (z = 0 at the axis).
+    let want = [
+        span * two_pi * b * (-l_h),
+        span * two_pi * b * l_a,
+        span * two_pi * b * b * (-m_h),
+        span * two_pi * b * b * m_a,
+    ];
+    for (got, w) in q.iter().zip(want) {
+        assert!(
+            (got - w).norm() <= 1e-3 * w.norm().max(1e-12),
+            "{q:?} vs {want:?}"
+        );
+    }
+}

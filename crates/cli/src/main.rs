@@ -155,6 +155,10 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
     }
 }
 
+fn num_complex_zero() -> aeroflutter_aero::C64 {
+    aeroflutter_aero::C64::new(0.0, 0.0)
+}
+
 /// `aeroflutter aic`: AJJ of the deck at (M, k) to a .npy file.
 fn aic(
     path: &std::path::Path,
@@ -188,17 +192,49 @@ fn aic(
         aeroflutter_aero::dlm::Approximation::Quartic
     };
     let start = std::time::Instant::now();
-    let (boxes, a) = match aeroflutter_aero::deck_ajj(&deck, &model, mach, k, approximation) {
-        Ok(x) => x,
-        Err(errs) => {
-            for e in &errs {
-                eprintln!("{e}");
+    let has_dlm = !deck.bulk.caero1s.is_empty();
+    let has_strips = !deck.bulk.caero4s.is_empty();
+    if !qhh && !has_dlm {
+        eprintln!(
+            "aeroflutter: the deck has no CAERO1 (doublet lattice) panels, so there is no AJJ{}",
+            if has_strips {
+                "; its CAERO4 strips give Q_hh with --qhh"
+            } else {
+                ""
             }
-            return Ok(ExitCode::from(1));
+        );
+        return Ok(ExitCode::from(1));
+    }
+    let report = |errs: Vec<aeroflutter_bulk::Diagnostic>| {
+        for e in &errs {
+            eprintln!("{e}");
         }
+    };
+    let (boxes, a) = if has_dlm {
+        match aeroflutter_aero::deck_ajj(&deck, &model, mach, k, approximation) {
+            Ok((b, a)) => (b, Some(a)),
+            Err(errs) => {
+                report(errs);
+                return Ok(ExitCode::from(1));
+            }
+        }
+    } else {
+        (Vec::new(), None)
+    };
+    let strips = if has_strips && qhh {
+        match aeroflutter_aero::deck_strips(&deck, &model) {
+            Ok(s) => s,
+            Err(errs) => {
+                report(errs);
+                return Ok(ExitCode::from(1));
+            }
+        }
+    } else {
+        Vec::new()
     };
     let took = start.elapsed().as_secs_f64();
     if !qhh {
+        let a = a.expect("CAERO1 panels");
         let re_im: Vec<(f64, f64)> = a.a.iter().map(|c| (c.re, c.im)).collect();
         std::fs::write(out, aeroflutter_reports::npy_complex128(a.n, a.n, &re_im))?;
         println!(
@@ -226,36 +262,49 @@ fn aic(
         0 => None,
         c => model.coords.get(&c),
     };
-    let maps = match aeroflutter_splines::box_maps(&deck, &model, &boxes, &modes.grid_ids, acs) {
+    let all: Vec<aeroflutter_aero::panels::AeroBox> =
+        boxes.iter().chain(&strips).cloned().collect();
+    let maps = match aeroflutter_splines::box_maps(&deck, &model, &all, &modes.grid_ids, acs) {
         Ok(m) => m,
         Err(errs) => {
-            for e in &errs {
-                eprintln!("{e}");
-            }
+            report(errs);
             return Ok(ExitCode::from(1));
         }
     };
-    let on_boxes: Vec<aeroflutter_aero::gaf::ModeOnBoxes> = modes
-        .modes
-        .iter()
-        .map(|m| {
-            let mut o = aeroflutter_aero::gaf::ModeOnBoxes::default();
-            for map in &maps {
-                let (zl, zc, sc) = map.apply(&m.shape);
-                o.z_load.push(zl);
-                o.z_control.push(zc);
-                o.slope_control.push(sc);
-            }
-            o
-        })
-        .collect();
-    let q = aeroflutter_aero::gaf::qhh(&boxes, &on_boxes, &a, k / reference.semichord);
-    let h = on_boxes.len();
+    let on = |range: std::ops::Range<usize>| -> Vec<aeroflutter_aero::gaf::ModeOnBoxes> {
+        modes
+            .modes
+            .iter()
+            .map(|m| {
+                let mut o = aeroflutter_aero::gaf::ModeOnBoxes::default();
+                for map in &maps[range.clone()] {
+                    let (zl, zc, sc) = map.apply(&m.shape);
+                    o.z_load.push(zl);
+                    o.z_control.push(zc);
+                    o.slope_control.push(sc);
+                }
+                o
+            })
+            .collect()
+    };
+    let kr = k / reference.semichord;
+    let nh = modes.modes.len();
+    let mut q = vec![num_complex_zero(); nh * nh];
+    if let Some(a) = &a {
+        let dlm = aeroflutter_aero::gaf::qhh(&boxes, &on(0..boxes.len()), a, kr);
+        q.iter_mut().zip(dlm).for_each(|(x, y)| *x += y);
+    }
+    if !strips.is_empty() {
+        let st = aeroflutter_aero::gaf::qhh_strips(&strips, &on(boxes.len()..all.len()), kr);
+        q.iter_mut().zip(st).for_each(|(x, y)| *x += y);
+    }
+    let h = nh;
     let re_im: Vec<(f64, f64)> = q.iter().map(|c| (c.re, c.im)).collect();
     std::fs::write(out, aeroflutter_reports::npy_complex128(h, h, &re_im))?;
     println!(
-        "Q_hh of {h} modes over {} boxes at M = {mach}, k = {k} -> {}",
+        "Q_hh of {h} modes over {} boxes and {} strips at M = {mach}, k = {k} -> {}",
         boxes.len(),
+        strips.len(),
         out.display()
     );
     Ok(ExitCode::SUCCESS)
