@@ -4,6 +4,7 @@
 
 pub mod dlm;
 pub mod gaf;
+pub mod interp;
 pub mod kernel;
 pub mod panels;
 pub mod theodorsen;
