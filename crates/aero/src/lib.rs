@@ -6,6 +6,7 @@ pub mod dlm;
 pub mod gaf;
 pub mod interp;
 pub mod kernel;
+pub mod kset;
 pub mod panels;
 pub mod theodorsen;
 

@@ -251,3 +251,56 @@ fn strip_theory_gives_theodorsen_on_a_rigid_wing() {
         );
     }
 }
+
+#[test]
+fn nastran_k_set_matrices_give_the_same_generalized_forces() {
+    use aeroflutter_aero::gaf::{qhh, ModeOnBoxes};
+    use aeroflutter_aero::kset::matrices;
+    // For rigid heave and pitch (linear across each box) the route through the k-set,
+    // Q = u_kᵀ SKJ AJJ⁻¹ (D1JK + ik D2JK) u_k, equals the direct one.
+    let boxes = wing(8, 4);
+    let n = boxes.len();
+    let (b, k) = (0.5, 0.4);
+    let kr = k / b;
+    let mid = |bx: &AeroBox| bx.a[0] + 0.25 * bx.chord; // the box's half chord
+                                                        // k-set motion of each mode: (z, θ) per box at its half chord.
+    let uk: Vec<Vec<f64>> = vec![
+        (0..n).flat_map(|_| [1.0, 0.0]).collect(),
+        boxes.iter().flat_map(|bx| [-mid(bx), 1.0]).collect(),
+    ];
+    let modes: Vec<ModeOnBoxes> = vec![
+        ModeOnBoxes {
+            z_load: vec![1.0; n],
+            z_control: vec![1.0; n],
+            slope_control: vec![0.0; n],
+        },
+        ModeOnBoxes {
+            z_load: boxes.iter().map(|bx| -0.5 * (bx.a[0] + bx.b[0])).collect(),
+            z_control: boxes.iter().map(|bx| -bx.control[0]).collect(),
+            slope_control: vec![-1.0; n],
+        },
+    ];
+    let a = ajj(&boxes, 0.3, kr, Symmetry::None, Approximation::Quartic).unwrap();
+    let direct = qhh(&boxes, &modes, &a, kr);
+    let (skj, d1, d2) = matrices(&boxes, b);
+    let m = Mat::<C>::from_fn(n, n, |i, j| a.get(i, j));
+    let lu = m.partial_piv_lu();
+    for s in 0..2 {
+        let w = Mat::<C>::from_fn(n, 1, |j, _| {
+            (0..2 * n)
+                .map(|q| C::new(d1[j * 2 * n + q], k * d2[j * 2 * n + q]) * uk[s][q])
+                .sum::<C>()
+        });
+        let dcp = lu.solve(&w);
+        for r in 0..2 {
+            let q: C = (0..2 * n)
+                .map(|p| uk[r][p] * (0..n).map(|j| skj[p * n + j] * dcp[(j, 0)]).sum::<C>())
+                .sum();
+            let d = direct[r * 2 + s];
+            assert!(
+                (q - d).norm() < 1e-9 * d.norm().max(1.0),
+                "Q[{r}][{s}] {q} vs {d}"
+            );
+        }
+    }
+}

@@ -61,6 +61,9 @@ enum Command {
         /// of the deck's first subcase, splined onto the boxes).
         #[arg(long)]
         qhh: bool,
+        /// Also write Nastran's SKJ, D1JK and D2JK (real, next to OUT as <stem>_skj.npy, …).
+        #[arg(long)]
+        kset: bool,
     },
     /// Read a deck and write it back (INCLUDEs merged) in one field format.
     Write {
@@ -120,7 +123,8 @@ fn run(cli: Cli) -> Result<ExitCode, Box<dyn std::error::Error>> {
             out,
             parabolic,
             qhh,
-        } => aic(&deck, mach, kfreq, &out, parabolic, qhh),
+            kset,
+        } => aic(&deck, mach, kfreq, &out, parabolic, qhh, kset),
         Command::Write {
             deck,
             format,
@@ -167,6 +171,7 @@ fn aic(
     out: &std::path::Path,
     parabolic: bool,
     qhh: bool,
+    kset: bool,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
     let deck = aeroflutter_bulk::read_file(path)?;
     let (model, diags) = aeroflutter_model::build(&deck);
@@ -237,6 +242,20 @@ fn aic(
         let a = a.expect("CAERO1 panels");
         let re_im: Vec<(f64, f64)> = a.a.iter().map(|c| (c.re, c.im)).collect();
         std::fs::write(out, aeroflutter_reports::npy_complex128(a.n, a.n, &re_im))?;
+        if kset {
+            let reference = aeroflutter_aero::reference(&deck).map_err(|e| e.to_string())?;
+            let (skj, d1, d2) = aeroflutter_aero::kset::matrices(&boxes, reference.semichord);
+            let n = boxes.len();
+            let stem = out.file_stem().and_then(|s| s.to_str()).unwrap_or("ajj");
+            for (name, rows, cols, m) in [
+                ("skj", 2 * n, n, &skj),
+                ("d1jk", n, 2 * n, &d1),
+                ("d2jk", n, 2 * n, &d2),
+            ] {
+                let path = out.with_file_name(format!("{stem}_{name}.npy"));
+                std::fs::write(&path, aeroflutter_reports::npy_float64(rows, cols, m))?;
+            }
+        }
         println!(
             "AJJ of {} boxes at M = {mach}, k = {k} ({:.2} s) -> {}",
             boxes.len(),

@@ -316,20 +316,36 @@ pub fn vtu_modes(deck: &Deck, model: &Model, modes: &NormalModes) -> String {
     s
 }
 
-/// A complex matrix as a NumPy `.npy` file (format 1.0, `<c16`, C order): `re_im` holds the
-/// real and imaginary parts of each entry, row by row.
-pub fn npy_complex128(rows: usize, cols: usize, re_im: &[(f64, f64)]) -> Vec<u8> {
-    assert_eq!(re_im.len(), rows * cols);
+/// A real matrix as a NumPy `.npy` file (format 1.0, `<f8`, C order), row by row.
+pub fn npy_float64(rows: usize, cols: usize, v: &[f64]) -> Vec<u8> {
+    assert_eq!(v.len(), rows * cols);
+    let mut out = npy_header("<f8", rows, cols, 8 * v.len());
+    for x in v {
+        out.extend_from_slice(&x.to_le_bytes());
+    }
+    out
+}
+
+/// The magic, version and padded header of a `.npy` file, with room for `data` bytes.
+fn npy_header(descr: &str, rows: usize, cols: usize, data: usize) -> Vec<u8> {
     let mut header =
-        format!("{{'descr': '<c16', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+        format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
     // Magic (6) + version (2) + header length (2) + header, padded to a multiple of 64, '\n' last.
     let unpadded = 10 + header.len() + 1;
     header.push_str(&" ".repeat((64 - unpadded % 64) % 64));
     header.push('\n');
-    let mut out = Vec::with_capacity(10 + header.len() + 16 * re_im.len());
+    let mut out = Vec::with_capacity(10 + header.len() + data);
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
+    out
+}
+
+/// A complex matrix as a NumPy `.npy` file (format 1.0, `<c16`, C order): `re_im` holds the
+/// real and imaginary parts of each entry, row by row.
+pub fn npy_complex128(rows: usize, cols: usize, re_im: &[(f64, f64)]) -> Vec<u8> {
+    assert_eq!(re_im.len(), rows * cols);
+    let mut out = npy_header("<c16", rows, cols, 16 * re_im.len());
     for (re, im) in re_im {
         out.extend_from_slice(&re.to_le_bytes());
         out.extend_from_slice(&im.to_le_bytes());
