@@ -3,7 +3,7 @@
 //! oscillatory increment by the quartic approximation of the kernel numerator over each doublet
 //! line (Rodden, Taylor & McIntosh 1998).
 
-use crate::kernel::numerators_with;
+use crate::kernel::{numerators_with, Fit};
 use crate::panels::AeroBox;
 use aeroflutter_model::coord::Vec3;
 use num_complex::Complex64 as C;
@@ -20,9 +20,9 @@ pub enum Symmetry {
 /// How the incremental kernel numerator is approximated along each doublet line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Approximation {
-    /// Through three points (Albano & Rodden 1969).
+    /// Through three points, with Laschka's fit of the kernel integrals (Albano & Rodden 1969).
     Parabolic,
-    /// Through five points (Rodden, Taylor & McIntosh 1998), Nastran's default.
+    /// Through five points, with Desmarais's fit (Rodden, Taylor & McIntosh 1998), Nastran's default.
     Quartic,
 }
 
@@ -168,7 +168,11 @@ fn influence(
         let y0 = yb - eta;
         let z0 = zb;
         let r1 = (y0 * y0 + z0 * z0).sqrt();
-        let (k1, k2, k10, k20) = numerators_with(x0, r1, mach, kr, nonplanar);
+        let fit = match approximation {
+            Approximation::Parabolic => Fit::Laschka,
+            Approximation::Quartic => Fit::Desmarais,
+        };
+        let (k1, k2, k10, k20) = numerators_with(x0, r1, mach, kr, nonplanar, fit);
         p1[s] = (k1 - k10) * cd;
         if nonplanar {
             p2[s] = (k2 - k20) * (z0 * (z0 * cd - y0 * sd));

@@ -53,12 +53,14 @@ fn steady_lift_slope_of_an_aspect_ratio_2_wing() {
 
 #[test]
 fn unsteady_lift_of_an_aspect_ratio_2_wing() {
-    // k = ωc/(2V) = 0.5 with c = 1: ω/V = 1. PanelAero with the parabolic numerator:
-    // 2.610 + 1.066i on 20 × 10 boxes, 2.574 + 1.063i on 40 × 20.
-    for ((ns, nc), want) in [
-        ((20, 10), C::new(2.610, 1.066)),
-        ((40, 20), C::new(2.574, 1.063)),
-    ] {
+    // k = ωc/(2V) = 0.5 with c = 1: ω/V = 1. PanelAero (validation README, table 8):
+    // parabolic 2.610 + 1.066i and quartic 2.586 + 1.061i on 20 × 10 boxes; 2.574 + 1.063i and
+    // 2.553 + 1.052i on 40 × 20.
+    let cases = [
+        ((20, 10), C::new(2.610, 1.066), C::new(2.586, 1.061)),
+        ((40, 20), C::new(2.574, 1.063), C::new(2.553, 1.052)),
+    ];
+    for ((ns, nc), want_par, want_quart) in cases {
         let boxes = wing(ns, nc);
         let par = lift(
             &boxes,
@@ -69,11 +71,11 @@ fn unsteady_lift_of_an_aspect_ratio_2_wing() {
             &ajj(&boxes, 0.5, 1.0, Symmetry::None, Approximation::Quartic).unwrap(),
         );
         eprintln!("{ns}×{nc}: parabolic {par}, quartic {quart}");
-        assert!((par - want).norm() < 1.5e-3, "{par} vs {want}");
-        // The two approximations of the numerator converge together as the boxes shrink.
-        let gap = (par - quart).norm();
-        let limit = if ns == 20 { 1.2e-2 } else { 6e-3 };
-        assert!(gap < limit, "{ns}×{nc}: {par} vs {quart}");
+        assert!((par - want_par).norm() < 1.5e-3, "{par} vs {want_par}");
+        assert!(
+            (quart - want_quart).norm() < 1.5e-3,
+            "{quart} vs {want_quart}"
+        );
     }
 }
 
@@ -302,5 +304,36 @@ fn nastran_k_set_matrices_give_the_same_generalized_forces() {
                 "Q[{r}][{s}] {q} vs {d}"
             );
         }
+    }
+}
+
+#[test]
+fn nonplanar_v_wing_with_a_fin_against_panelaero() {
+    // Two half-wings of dihedral ±20° (6 × 4 boxes each) and a vertical fin (3 × 3), M = 0.5,
+    // ω/V = 1, uniform w/V = 1: Σ Δcp A / Σ A from PanelAero 2025.8's AJJ on the same boxes
+    // (whose AJJ ours equals to 2e-12 in both approximations; bench/panelaero_compare.py style).
+    let t = 20f64.to_radians().tan();
+    let deck = format!(
+        "BEGIN BULK\nPAERO1,1\nCAERO1,1000,1,0,6,4,,,1\n,0.,0.,0.,1.,0.,1.,{t},1.\nCAERO1,2000,1,0,6,4,,,1\n,0.,-1.,{t},1.,0.,0.,0.,1.\nCAERO1,3000,1,0,3,3,,,1\n,.5,0.,.3,.8,.5,0.,1.,.8\nENDDATA\n"
+    );
+    let d = aeroflutter_bulk::read_str("v.bdf", &deck, None);
+    let (model, _) = aeroflutter_model::build(&d);
+    let boxes = caero1_boxes(&d, &model.unwrap(), None).unwrap();
+    assert_eq!(boxes.len(), 57);
+    for (approx, want) in [
+        (
+            Approximation::Parabolic,
+            C::new(2.567_873_689_148_388, 1.014_445_450_707_809),
+        ),
+        (
+            Approximation::Quartic,
+            C::new(2.538_548_468_353_809, 1.015_389_863_121_064),
+        ),
+    ] {
+        let cl = lift(
+            &boxes,
+            &ajj(&boxes, 0.5, 1.0, Symmetry::None, approx).unwrap(),
+        );
+        assert!((cl - want).norm() < 1e-9, "{approx:?}: {cl} vs {want}");
     }
 }
