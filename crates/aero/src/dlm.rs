@@ -318,6 +318,17 @@ static RULE8: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_lege
 static RULE16: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_legendre(16));
 static RULE48: std::sync::LazyLock<Rule> = std::sync::LazyLock::new(|| gauss_legendre(48));
 
+/// (P_n(t), P_{n−1}(t)) by the three-term recurrence.
+fn legendre(n: usize, t: f64) -> (f64, f64) {
+    let (mut p0, mut p1) = (1.0, t);
+    for k in 2..=n {
+        let p2 = ((2 * k - 1) as f64 * t * p1 - (k - 1) as f64 * p0) / k as f64;
+        p0 = p1;
+        p1 = p2;
+    }
+    (p1, p0)
+}
+
 /// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton on P_n).
 fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut x = vec![0.0; n];
@@ -325,28 +336,18 @@ fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     for i in 0..n {
         let mut t = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
         for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, t);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * t * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let dp = n as f64 * (t * p1 - p0) / (t * t - 1.0);
-            let dt = p1 / dp;
+            let (pn, pm) = legendre(n, t);
+            let dp = n as f64 * (t * pn - pm) / (t * t - 1.0);
+            let dt = pn / dp;
             t -= dt;
             if dt.abs() < 1e-15 {
-                let (mut q0, mut q1) = (1.0, t);
-                for k in 2..=n {
-                    let q2 = ((2 * k - 1) as f64 * t * q1 - (k - 1) as f64 * q0) / k as f64;
-                    q0 = q1;
-                    q1 = q2;
-                }
-                let dq = n as f64 * (t * q1 - q0) / (t * t - 1.0);
-                x[i] = t;
-                w[i] = 2.0 / ((1.0 - t * t) * dq * dq);
                 break;
             }
         }
+        let (pn, pm) = legendre(n, t);
+        let dp = n as f64 * (t * pn - pm) / (t * t - 1.0);
+        x[i] = t;
+        w[i] = 2.0 / ((1.0 - t * t) * dp * dp);
     }
     (x, w)
 }

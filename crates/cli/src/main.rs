@@ -173,24 +173,9 @@ fn aic(
     qhh: bool,
     kset: bool,
 ) -> Result<ExitCode, Box<dyn std::error::Error>> {
-    let deck = aeroflutter_bulk::read_file(path)?;
-    let (model, diags) = aeroflutter_model::build(&deck);
-    let errors: Vec<String> = deck
-        .errors()
-        .chain(diags.iter().filter(|d| d.is_error()))
-        .map(ToString::to_string)
-        .collect();
-    if !errors.is_empty() {
-        for e in &errors {
-            eprintln!("{e}");
-        }
-        eprintln!(
-            "aeroflutter: {} errors in the deck; nothing was run",
-            errors.len()
-        );
+    let Some((deck, model)) = load(path)? else {
         return Ok(ExitCode::from(1));
-    }
-    let model = model.expect("a deck without errors has a model");
+    };
     let approximation = if parabolic {
         aeroflutter_aero::dlm::Approximation::Parabolic
     } else {
@@ -329,10 +314,11 @@ fn aic(
     Ok(ExitCode::SUCCESS)
 }
 
-fn run_deck(
+/// Reads a deck and builds its model, printing its warnings; with errors, prints them and gives None.
+fn load(
     path: &std::path::Path,
-    out: &std::path::Path,
-) -> Result<ExitCode, Box<dyn std::error::Error>> {
+) -> Result<Option<(aeroflutter_bulk::Deck, aeroflutter_model::Model)>, Box<dyn std::error::Error>>
+{
     let deck = aeroflutter_bulk::read_file(path)?;
     let (model, model_diags) = aeroflutter_model::build(&deck);
     let errors: Vec<String> = deck
@@ -354,9 +340,19 @@ fn run_deck(
             "aeroflutter: {} errors in the deck; nothing was run",
             errors.len()
         );
-        return Ok(ExitCode::from(1));
+        return Ok(None);
     }
     let model = model.expect("a deck without errors has a model");
+    Ok(Some((deck, model)))
+}
+
+fn run_deck(
+    path: &std::path::Path,
+    out: &std::path::Path,
+) -> Result<ExitCode, Box<dyn std::error::Error>> {
+    let Some((deck, model)) = load(path)? else {
+        return Ok(ExitCode::from(1));
+    };
     let sol = deck.exec.sol.as_ref().and_then(|s| s.number);
     if sol != Some(103) {
         let what = deck

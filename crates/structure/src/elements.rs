@@ -639,15 +639,9 @@ mod tests {
 
     const BASIC: [Vec3; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
-    fn sym(m: &Dense) -> bool {
-        (0..m.n).all(|i| {
-            (0..m.n).all(|j| (m.get(i, j) - m.get(j, i)).abs() <= 1e-12 * (1.0 + m.get(i, j).abs()))
-        })
-    }
-
-    #[test]
-    fn beam_matrices_are_symmetric_and_rigid_motions_cost_nothing() {
-        let s = BeamSection {
+    /// A beam section with shear flexibility in both planes.
+    fn test_section() -> BeamSection {
+        BeamSection {
             e: 7e10,
             g: 2.7e10,
             a: 1e-3,
@@ -657,7 +651,18 @@ mod tests {
             k1: Some(0.8),
             k2: Some(0.9),
             mass_per_length: 2.7,
-        };
+        }
+    }
+
+    fn sym(m: &Dense) -> bool {
+        (0..m.n).all(|i| {
+            (0..m.n).all(|j| (m.get(i, j) - m.get(j, i)).abs() <= 1e-12 * (1.0 + m.get(i, j).abs()))
+        })
+    }
+
+    #[test]
+    fn beam_matrices_are_symmetric_and_rigid_motions_cost_nothing() {
+        let s = test_section();
         // Offsets: the element runs between the offset points, not the grids.
         let (wa, wb) = ([0.1, 0.0, 0.0], [0.0, -0.2, 0.05]);
         let (l, frame) =
@@ -816,17 +821,7 @@ mod tests {
 
     #[test]
     fn varying_section_element_reduces_to_the_uniform_one() {
-        let s = BeamSection {
-            e: 7e10,
-            g: 2.7e10,
-            a: 1e-3,
-            i1: 2e-7,
-            i2: 3e-7,
-            j: 1e-7,
-            k1: Some(0.8),
-            k2: Some(0.9),
-            mass_per_length: 2.7,
-        };
+        let s = test_section();
         let l = 0.7;
         let st = |x: f64| Station {
             x,
