@@ -224,6 +224,13 @@ fn quartic(p: &[C; 5]) -> [C; 5] {
 /// G_m = ∫₋₁¹ s^m/((s − y)² + z²) ds and H_m = ∫₋₁¹ s^m/((s − y)² + z²)² ds, m = 0…4: in closed
 /// form near the line (the planar G by its finite part), by Gauss–Legendre away from it.
 fn line_integrals(y: f64, z: f64, nonplanar: bool) -> ([f64; 5], [f64; 5]) {
+    // A receiving point exactly on the line through a planar doublet line's end (|y| = 1, z = 0)
+    // sits on a trailing vortex; it is moved off by 1e-9 of the half-span, as a panel edge would be.
+    let y = if z == 0.0 && (y.abs() - 1.0).abs() < 1e-9 {
+        y * (1.0 + 1e-9)
+    } else {
+        y
+    };
     let dist = if y.abs() <= 1.0 {
         z.abs()
     } else {
@@ -449,6 +456,12 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_point_on_the_trailing_line_of_an_edge_stays_finite() {
+        let (g, _) = line_integrals(1.0, 0.0, false);
+        assert!(g.iter().all(|v| v.is_finite()), "{g:?}");
     }
 
     #[test]
