@@ -79,9 +79,122 @@ pub fn box_maps(
             })
             .collect()
     };
+    // The boxes of each spline: BOX1..BOX2 of its CAERO (SPLINE1, SPLINE2) or its AELIST
+    // (SPLINE4, SPLINE5); each job (label, location, boxes or an error).
+    let in_panel = |caero: i32, ok: &dyn Fn(i32) -> bool| -> Vec<usize> {
+        (0..boxes.len())
+            .filter(|&j| boxes[j].panel == caero && ok(boxes[j].id))
+            .collect()
+    };
+    let aelist = |sid: i32| -> Option<Vec<i32>> {
+        deck.bulk
+            .aelists
+            .iter()
+            .find(|l| l.sid == sid)
+            .map(|l| l.elements.iter().collect())
+    };
+    struct Plate {
+        label: String,
+        loc: aeroflutter_bulk::Loc,
+        chosen: Result<Vec<usize>, String>,
+        setg: i32,
+        dz: f64,
+        meth: String,
+    }
+    struct BeamJob {
+        label: String,
+        loc: aeroflutter_bulk::Loc,
+        chosen: Result<Vec<usize>, String>,
+        setg: i32,
+        dz: f64,
+        cid: i32,
+        dthx: f64,
+        dthy: f64,
+    }
+    let pick =
+        |caero: i32, range: Option<(i32, i32)>, list: Option<i32>| -> Result<Vec<usize>, String> {
+            let chosen = match (range, list) {
+                (Some((b1, b2)), _) => in_panel(caero, &|id| (b1..=b2).contains(&id)),
+                (None, Some(sid)) => {
+                    let Some(ids) = aelist(sid) else {
+                        return Err(format!("no AELIST {sid}"));
+                    };
+                    in_panel(caero, &|id| ids.contains(&id))
+                }
+                (None, None) => Vec::new(),
+            };
+            if chosen.is_empty() {
+                Err(match (range, list) {
+                    (Some((b1, b2)), _) => {
+                        format!("boxes {b1} to {b2} are not boxes of CAERO1 {caero}")
+                    }
+                    _ => format!(
+                        "AELIST {} names no box of CAERO1 {caero}",
+                        list.unwrap_or(0)
+                    ),
+                })
+            } else {
+                Ok(chosen)
+            }
+        };
+    let mut plates: Vec<Plate> = Vec::new();
     for s in &deck.bulk.spline1s {
+        plates.push(Plate {
+            label: format!("SPLINE1 {}", s.eid),
+            loc: s.loc,
+            chosen: pick(s.caero, Some((s.box1, s.box2)), None),
+            setg: s.setg,
+            dz: s.dz,
+            meth: s.meth.clone(),
+        });
+    }
+    for s in &deck.bulk.spline4s {
+        plates.push(Plate {
+            label: format!("SPLINE4 {}", s.eid),
+            loc: s.loc,
+            chosen: pick(s.caero, None, Some(s.aelist)),
+            setg: s.setg,
+            dz: s.dz,
+            meth: s.meth.clone(),
+        });
+    }
+    let mut beams: Vec<BeamJob> = Vec::new();
+    for s in &deck.bulk.spline2s {
+        beams.push(BeamJob {
+            label: format!("SPLINE2 {}", s.eid),
+            loc: s.loc,
+            chosen: pick(s.caero, Some((s.id1, s.id2)), None),
+            setg: s.setg,
+            dz: s.dz,
+            cid: s.cid,
+            dthx: s.dthx,
+            dthy: s.dthy,
+        });
+    }
+    for s in &deck.bulk.spline5s {
+        if s.meth != "BEAM" {
+            errors.push(Diagnostic::error(
+                deck.file(s.loc),
+                s.loc.line,
+                format!("SPLINE5 {}", s.eid),
+                format!("METH = {}: only BEAM is supported yet", s.meth),
+            ));
+            continue;
+        }
+        beams.push(BeamJob {
+            label: format!("SPLINE5 {}", s.eid),
+            loc: s.loc,
+            chosen: pick(s.caero, None, Some(s.aelist)),
+            setg: s.setg,
+            dz: s.dz,
+            cid: s.cid,
+            dthx: s.dthx,
+            dthy: s.dthy,
+        });
+    }
+    for s in &plates {
         let file = deck.file(s.loc).to_string();
-        let err = |m: String| Diagnostic::error(&file, s.loc.line, format!("SPLINE1 {}", s.eid), m);
+        let err = |m: String| Diagnostic::error(&file, s.loc.line, s.label.clone(), m);
         if s.meth != "IPS" {
             errors.push(err(format!(
                 "METH = {}: only IPS (the infinite plate spline) is supported yet",
@@ -89,16 +202,13 @@ pub fn box_maps(
             )));
             continue;
         }
-        let chosen: Vec<usize> = (0..boxes.len())
-            .filter(|&j| boxes[j].panel == s.caero && (s.box1..=s.box2).contains(&boxes[j].id))
-            .collect();
-        if chosen.is_empty() {
-            errors.push(err(format!(
-                "boxes {} to {} are not boxes of CAERO1 {}",
-                s.box1, s.box2, s.caero
-            )));
-            continue;
-        }
+        let chosen = match &s.chosen {
+            Ok(c) => c.clone(),
+            Err(m) => {
+                errors.push(err(m.clone()));
+                continue;
+            }
+        };
         let grids = grids_of(s.setg);
         if grids.len() < 3 {
             errors.push(err(format!(
@@ -156,19 +266,16 @@ pub fn box_maps(
             });
         }
     }
-    for s in &deck.bulk.spline2s {
+    for s in &beams {
         let file = deck.file(s.loc).to_string();
-        let err = |m: String| Diagnostic::error(&file, s.loc.line, format!("SPLINE2 {}", s.eid), m);
-        let chosen: Vec<usize> = (0..boxes.len())
-            .filter(|&j| boxes[j].panel == s.caero && (s.id1..=s.id2).contains(&boxes[j].id))
-            .collect();
-        if chosen.is_empty() {
-            errors.push(err(format!(
-                "boxes {} to {} are not boxes of CAERO1 {}",
-                s.id1, s.id2, s.caero
-            )));
-            continue;
-        }
+        let err = |m: String| Diagnostic::error(&file, s.loc.line, s.label.clone(), m);
+        let chosen = match &s.chosen {
+            Ok(c) => c.clone(),
+            Err(m) => {
+                errors.push(err(m.clone()));
+                continue;
+            }
+        };
         let grids = grids_of(s.setg);
         if grids.is_empty() {
             errors.push(err(format!("SET1 {} reaches no grid", s.setg)));

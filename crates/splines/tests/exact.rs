@@ -17,6 +17,12 @@ fn setup(spline: &str, grids: &str) -> (aeroflutter_bulk::Deck, aeroflutter_mode
 
 #[test]
 fn plate_spline_is_exact_on_a_plane() {
+    plate_exact("SPLINE1,100,1000,1000,1011,10\n");
+    // SPLINE4: the same spline over the boxes of an AELIST.
+    plate_exact("SPLINE4,100,1000,20,,10\nAELIST,20,1000,THRU,1011\n");
+}
+
+fn plate_exact(spline: &str) {
     // Grids scattered over the panel, T3 = 1 + 2x − 3y: every box gets it, and the slope 2.
     let mut grids = String::new();
     let pts = [
@@ -32,7 +38,7 @@ fn plate_spline_is_exact_on_a_plane() {
         grids += &format!("GRID,{},,{x},{y},0.\n", i + 1);
     }
     grids += "SET1,10,1,THRU,7\n";
-    let (d, m) = setup("SPLINE1,100,1000,1000,1011,10\n", &grids);
+    let (d, m) = setup(spline, &grids);
     let boxes = caero1_boxes(&d, &m, None).unwrap();
     let ids: Vec<i32> = m.grids.iter().map(|g| g.id).collect();
     let maps = box_maps(&d, &m, &boxes, &ids, None).unwrap();
@@ -52,6 +58,11 @@ fn plate_spline_is_exact_on_a_plane() {
 
 #[test]
 fn beam_spline_carries_heave_roll_and_pitch() {
+    beam_exact("SPLINE2,100,1000,1000,1011,10,0.,1.,5\n,0.,0.\n");
+    beam_exact("SPLINE5,100,1000,20,,10,0.,1.,5\n,0.,0.\nAELIST,20,1000,THRU,1011\n");
+}
+
+fn beam_exact(spline: &str) {
     // Grids on the y-axis (the spline axis of CID 0) with T3 = h + r y, R1 = r, R2 = θ: a box
     // point (x, y) moves z = h + r y − x θ, with ∂z/∂x = −θ.
     let mut grids = String::new();
@@ -61,7 +72,7 @@ fn beam_spline_carries_heave_roll_and_pitch() {
     grids += "SET1,10,1,THRU,5\n";
     // The axis through x = 0.25: a CORD2R shifted there.
     let (d, m) = setup(
-        "SPLINE2,100,1000,1000,1011,10,0.,1.,5\n,0.,0.\nCORD2R,5,,.25,0.,0.,.25,0.,1.\n,1.25,0.,0.\n",
+        &format!("{spline}CORD2R,5,,.25,0.,0.,.25,0.,1.\n,1.25,0.,0.\n"),
         &grids,
     );
     let boxes = caero1_boxes(&d, &m, None).unwrap();
