@@ -28,6 +28,23 @@ pub struct Reference {
 /// AERO (for flutter) or else AEROS; an error naming the card when neither is there or SYMXY is set.
 pub fn reference(deck: &Deck) -> Result<Reference, Diagnostic> {
     let file = deck.files[0].clone();
+    // Panels this crate cannot compute would silently drop out of the answer: refuse them.
+    if let Some(e) = deck.bulk.caero2s.first() {
+        return Err(Diagnostic::error(
+            deck.file(e.loc),
+            e.loc.line,
+            format!("CAERO2 {}", e.eid),
+            "slender bodies (CAERO2) are not supported yet",
+        ));
+    }
+    if let Some(e) = deck.bulk.caero5s.first() {
+        return Err(Diagnostic::error(
+            deck.file(e.loc),
+            e.loc.line,
+            format!("CAERO5 {}", e.eid),
+            "piston-theory panels (CAERO5) are not supported yet",
+        ));
+    }
     let sym = |s: i32| match s {
         0 => dlm::Symmetry::None,
         s if s > 0 => dlm::Symmetry::Symmetric,

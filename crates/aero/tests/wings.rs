@@ -337,3 +337,12 @@ fn nonplanar_v_wing_with_a_fin_against_panelaero() {
         assert!((cl - want).norm() < 1e-9, "{approx:?}: {cl} vs {want}");
     }
 }
+
+#[test]
+fn decks_with_panels_not_supported_are_refused() {
+    let deck = "BEGIN BULK\nAERO,0,,1.,1.\nPAERO1,1\nCAERO1,1000,1,0,2,2,,,1\n,0.,0.,0.,1.,0.,1.,0.,1.\nPAERO2,2,Z,.1,.5,,,,\n,\nCAERO2,3000,2,0,4,2,,,1\n,-1.,0.,0.,2.\nENDDATA\n";
+    let d = aeroflutter_bulk::read_str("body.bdf", deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let e = aeroflutter_aero::reference(&d).unwrap_err();
+    assert!(e.to_string().contains("CAERO2 3000"), "{e}");
+}
