@@ -33,8 +33,9 @@ enum Ns {
     Eigc,
     Tabdmp,
     Spc,
+    Mpc,
 }
-const NS_COUNT: usize = Ns::Spc as usize + 1;
+const NS_COUNT: usize = Ns::Mpc as usize + 1;
 
 impl Ns {
     fn what(self) -> &'static str {
@@ -62,6 +63,7 @@ impl Ns {
             Ns::Eigc => "complex eigenvalue method (EIGC)",
             Ns::Tabdmp => "TABDMP1",
             Ns::Spc => "SPC set (SPC/SPC1/SPCADD)",
+            Ns::Mpc => "MPC set (MPC/MPCADD)",
         }
     }
 }
@@ -331,6 +333,16 @@ impl<'a> Checker<'a> {
             });
         }
         self.define(Ns::Spc, &b.spcadds, |c| vec![c.sid]);
+        // MPC sets likewise.
+        for e in &b.mpcs {
+            self.ns[Ns::Mpc as usize].entry(e.sid).or_insert(Def {
+                loc: e.loc,
+                card: "MPC",
+                idx: 0,
+                boxes: 0,
+            });
+        }
+        self.define(Ns::Mpc, &b.mpcadds, |c| vec![c.sid]);
         self.define_caeros();
     }
 
@@ -620,6 +632,24 @@ impl<'a> Checker<'a> {
                     self.error(e.loc, &l, "an SPCADD may not refer to its own set");
                 } else {
                     self.need(Ns::Spc, s, e.loc, &l, 2 + k, "S");
+                }
+            }
+        }
+        for e in &b.mpcs {
+            let l = label("MPC", e.sid);
+            for (k, (g, _, _)) in e.terms.iter().enumerate() {
+                // Terms run G, C, A in fields 3–5 and 6–8 of each line (slots 2 and 5 of a line).
+                let slot = 8 * (k / 2) + if k % 2 == 0 { 2 } else { 5 };
+                self.need(Ns::Grid, *g, e.loc, &l, slot, "G");
+            }
+        }
+        for e in &b.mpcadds {
+            let l = label("MPCADD", e.sid);
+            for (k, &s) in e.sets.iter().enumerate() {
+                if s == e.sid {
+                    self.error(e.loc, &l, "an MPCADD may not refer to its own set");
+                } else {
+                    self.need(Ns::Mpc, s, e.loc, &l, 2 + k, "S");
                 }
             }
         }
@@ -930,6 +960,7 @@ impl<'a> Checker<'a> {
                 (r.fmethod, Ns::Flutter, "FMETHOD"),
                 (r.cmethod, Ns::Eigc, "CMETHOD"),
                 (r.spc, Ns::Spc, "SPC"),
+                (r.mpc, Ns::Mpc, "MPC"),
                 (r.sdamp, Ns::Tabdmp, "SDAMP"),
             ];
             for (id, ns, cmd) in checks {
@@ -947,15 +978,6 @@ impl<'a> Checker<'a> {
                         format!("{cmd} = {id}: no {} {id} in the bulk data", ns.what()),
                     ));
                 }
-            }
-            if let Some(m) = r.mpc {
-                let at = r.given_at.get("MPC").copied().unwrap_or_default();
-                self.diags.push(Diagnostic::error(
-                    &self.file(at),
-                    at.line,
-                    format!("SUBCASE {}", s.id),
-                    format!("MPC = {m}: MPC and MPCADD cards are not supported"),
-                ));
             }
         }
     }

@@ -111,10 +111,7 @@ fn unsupported_structural(deck: &Deck) -> Vec<(String, Loc)> {
         let n = e.card.name.as_str();
         let structural = (n.starts_with('C') && !n.starts_with("CORD") && !n.starts_with("CAERO"))
             || (n.starts_with('R') && n != "RESTART")
-            || matches!(
-                n,
-                "MPC" | "MPCADD" | "GENEL" | "SPOINT" | "EPOINT" | "SEQGP"
-            );
+            || matches!(n, "GENEL" | "SPOINT" | "EPOINT" | "SEQGP");
         if structural && n != "PLOTEL" && seen.insert(n.to_string()) {
             out.push((n.to_string(), e.loc));
         }
@@ -1162,6 +1159,38 @@ fn invert6(m: [[f64; 6]; 6]) -> Option<[[f64; 6]; 6]> {
 }
 
 /// The SPC set of a subcase: SPC and SPC1 cards of the set, or of the sets an SPCADD lists.
+/// The equations of the MPC set `sid` (or the sets of its MPCADD): u₁ = −Σᵢ₌₂ (Aᵢ/A₁) uᵢ.
+fn mpc_equations(deck: &Deck, model: &Model, sid: i32) -> Vec<Equation> {
+    let b = &deck.bulk;
+    let sets = b
+        .mpcadds
+        .iter()
+        .find(|a| a.sid == sid)
+        .map_or_else(|| vec![sid], |a| a.sets.clone());
+    let dof = |g: i32, c: u8| {
+        (c >= 1)
+            .then_some(())
+            .and_then(|_| model.grid_index(g))
+            .map(|i| i * 6 + usize::from(c) - 1)
+    };
+    let mut eqs = Vec::new();
+    for e in b.mpcs.iter().filter(|e| sets.contains(&e.sid)) {
+        let (g1, c1, a1) = e.terms[0];
+        let Some(d) = dof(g1, c1) else { continue };
+        let row: Combination = e.terms[1..]
+            .iter()
+            .filter_map(|&(g, c, a)| dof(g, c).map(|i| (i, -a / a1)))
+            .collect();
+        eqs.push(Equation {
+            dof: d,
+            row,
+            card: format!("MPC {}", e.sid),
+            loc: e.loc,
+        });
+    }
+    eqs
+}
+
 fn spc_dofs(
     deck: &Deck,
     model: &Model,
@@ -1229,7 +1258,10 @@ impl System {
         b.concentrated_masses();
         errors.append(&mut b.errors);
         let mut warnings = b.warnings;
-        let eqs = rigid_equations(deck, model, &mut errors);
+        let mut eqs = rigid_equations(deck, model, &mut errors);
+        if let Some(sid) = requests.mpc {
+            eqs.extend(mpc_equations(deck, model, sid as i32));
+        }
         let n_g = model.grids.len() * 6;
         // Classes of the g-set DOFs: PS and the subcase's SPCs, then the dependent ones.
         let mut spc = BTreeSet::new();

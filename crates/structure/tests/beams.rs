@@ -295,3 +295,15 @@ fn pbeaml_rod_is_a_pbeam_rod() {
         assert!((x / y - 1.0).abs() < 1e-9, "{f:?} vs {g:?}");
     }
 }
+
+#[test]
+fn mpc_lever_adds_the_mass_it_drives() {
+    // Grid 1 on a 1000 N/m spring with 1 kg; grid 2 with 1 kg tied by MPC u2 = 2 u1 (T3): the
+    // kinetic energy is ½(1 + 4)u̇₁², so ω² = 1000/5.
+    let deck = "SOL 103\nCEND\nMETHOD = 1\nMPC = 5\nBEGIN BULK\nEIGRL,1,,,2\n\
+GRID,1,,0.,0.,0.,,12456\nGRID,2,,1.,0.,0.,,12456\nCELAS2,10,1000.,1,3\nCONM2,20,1,,1.\nCONM2,21,2,,1.\n\
+MPC,7,2,3,1.,1,3,-2.\nMPCADD,5,7\nENDDATA\n";
+    let f = modes(deck);
+    let want = (1000.0f64 / 5.0).sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f[0] / want - 1.0).abs() < 1e-10, "{f:?} vs {want}");
+}

@@ -146,6 +146,8 @@ bulk_data! {
     spcs: Spc,
     spc1s: Spc1,
     spcadds: Spcadd,
+    mpcs: Mpc,
+    mpcadds: Mpcadd,
     aset1s: Aset1,
     suports: Suport,
     eigrs: Eigr,

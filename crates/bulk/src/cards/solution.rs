@@ -626,3 +626,76 @@ impl Card for Dmig {
         }
     }
 }
+
+/// MPC: a multipoint constraint Σ Aᵢ u(Gᵢ, Cᵢ) = 0; the first term is the dependent DOF.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mpc {
+    pub sid: i32,
+    /// (grid, component 0–6, coefficient) of each term.
+    pub terms: Vec<(i32, u8, f64)>,
+}
+
+impl Card for Mpc {
+    const NAME: &'static str = "MPC";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let sid = Id::read(c, 1, "SID", None)?;
+            let last = c.last_nonblank();
+            let mut terms = Vec::new();
+            let mut line = 0;
+            // Two terms a line: G, C, A in fields 3–5 and 6–8 (field 2 of a continuation blank).
+            while 8 * line + 2 <= last {
+                for start in [8 * line + 2, 8 * line + 5] {
+                    if (start..start + 3).all(|s| c.is_blank(s)) {
+                        continue;
+                    }
+                    let g = Id::read(c, start, "G", None)?;
+                    let comp = Dof::read(c, start + 1, "C", None)?;
+                    let comps: Vec<u8> = comp.components().collect();
+                    if comps.len() != 1 {
+                        return Err(c.field_error(start + 1, "C", "expected one component"));
+                    }
+                    let a = c.required(
+                        start + 2,
+                        "A",
+                        c.opt_real(start + 2, "A")?,
+                        "the coefficient",
+                    )?;
+                    terms.push((g, comps[0], a));
+                }
+                line += 1;
+            }
+            match terms.first() {
+                None => Err(c.card_error("at least one term is required")),
+                Some(t) if t.2 == 0.0 => {
+                    Err(c.field_error(4, "A1", "the dependent term's coefficient must not be 0"))
+                }
+                Some(_) => Ok(Mpc { sid, terms }),
+            }
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![Value::Int(self.sid.into())];
+        for (k, (g, comp, a)) in self.terms.iter().enumerate() {
+            if k >= 2 && k % 2 == 0 {
+                // A continuation: the last field of the line before, then its first field.
+                while out.len() % 8 != 0 {
+                    out.push(Value::Blank);
+                }
+                out.push(Value::Blank);
+            }
+            out.extend([
+                Value::Int((*g).into()),
+                Value::Int((*comp).into()),
+                Value::Real(*a),
+            ]);
+        }
+        out
+    }
+}
+
+id_list_card!(
+    /// MPCADD: the union of MPC sets.
+    Mpcadd = "MPCADD", sets, "S"
+);

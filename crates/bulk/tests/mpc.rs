@@ -1,0 +1,39 @@
+//! MPC and MPCADD: read, and written back unchanged in every field format.
+
+use aeroflutter_bulk::{read_str, write_deck, Format};
+
+#[test]
+fn mpc_terms_over_continuations_round_trip() {
+    let deck = "BEGIN BULK\nMPC,7,10,3,1.,11,3,-.5\n,,12,5,-.25,13,1,2.\n,,14,6,1.5\nMPCADD,9,7,8\nMPC,8,20,1,1.\nENDDATA\n";
+    let d = read_str("m.bdf", deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let m = &d.bulk.mpcs[0].card;
+    assert_eq!(m.sid, 7);
+    assert_eq!(
+        m.terms,
+        vec![
+            (10, 3, 1.0),
+            (11, 3, -0.5),
+            (12, 5, -0.25),
+            (13, 1, 2.0),
+            (14, 6, 1.5)
+        ]
+    );
+    assert_eq!(d.bulk.mpcadds[0].card.sets, vec![7, 8]);
+    for f in [Format::Small, Format::Large, Format::Free] {
+        let mut out = Vec::new();
+        write_deck(&d, &mut out, f).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let again = read_str("again.bdf", &text, None);
+        assert!(!again.has_errors(), "{text}");
+        assert_eq!(again.bulk.mpcs[0].card, *m, "{text}");
+    }
+    // A dependent term with coefficient 0 is refused by field.
+    let bad = read_str(
+        "b.bdf",
+        "BEGIN BULK\nMPC,1,10,3,0.,11,3,1.\nENDDATA\n",
+        None,
+    );
+    let e: Vec<String> = bad.errors().map(ToString::to_string).collect();
+    assert!(e.iter().any(|t| t.contains("A1")), "{e:?}");
+}
