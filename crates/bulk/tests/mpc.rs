@@ -37,3 +37,22 @@ fn mpc_terms_over_continuations_round_trip() {
     let e: Vec<String> = bad.errors().map(ToString::to_string).collect();
     assert!(e.iter().any(|t| t.contains("A1")), "{e:?}");
 }
+
+#[test]
+fn cbush_and_pbush_round_trip() {
+    let deck = "BEGIN BULK\nCBUSH,10,5,1,2,0.,1.,0.\nPBUSH,5,K,1.+9,2.,3.,4.,5.,6.\n,,B,.1\n,,GE,.02\nENDDATA\n";
+    let d = read_str("b.bdf", deck, None);
+    assert!(!d.has_errors(), "{:?}", d.errors().collect::<Vec<_>>());
+    let p = &d.bulk.pbushs[0].card;
+    assert_eq!(p.k, [1e9, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    assert_eq!(p.lines.len(), 3);
+    for f in [Format::Small, Format::Large, Format::Free] {
+        let mut out = Vec::new();
+        write_deck(&d, &mut out, f).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let again = read_str("again.bdf", &text, None);
+        assert!(!again.has_errors(), "{text}");
+        assert_eq!(again.bulk.pbushs[0].card, *p, "{text}");
+        assert_eq!(again.bulk.cbushs[0].card, d.bulk.cbushs[0].card, "{text}");
+    }
+}

@@ -255,7 +255,8 @@ impl<'a> Checker<'a> {
             cquad4s.eid,
             ctria3s.eid,
             celas1s.eid,
-            celas2s.eid
+            celas2s.eid,
+            cbushs.eid
         );
         ids!(
             Ns::MassElem,
@@ -273,7 +274,8 @@ impl<'a> Checker<'a> {
             pbeamls.pid,
             prods.pid,
             pshells.pid,
-            pcomps.pid
+            pcomps.pid,
+            pbushs.pid
         );
         self.define(Ns::Prop, &b.pelass, |c| {
             [Some(c.pid1), c.pid2].into_iter().flatten().collect()
@@ -537,6 +539,20 @@ impl<'a> Checker<'a> {
         }
         for e in &b.celas2s {
             self.scalar_ends(e.loc, &label("CELAS2", e.eid), [e.g1, e.g2]);
+        }
+        for e in &b.cbushs {
+            let l = label("CBUSH", e.eid);
+            self.need_prop(e.pid.unwrap_or(e.eid), e.loc, &l, 2, &["PBUSH"]);
+            self.need(Ns::Grid, e.ga, e.loc, &l, 3, "GA");
+            if let Some(g) = e.gb {
+                self.need(Ns::Grid, g, e.loc, &l, 4, "GB");
+            }
+            if let aeroflutter_bulk::spec::Orientation::Grid(g0) = e.orientation {
+                self.need(Ns::Grid, g0, e.loc, &l, 5, "GO");
+            }
+            if let Some(c) = e.cid.filter(|&c| c > 0) {
+                self.need(Ns::Coord, c, e.loc, &l, 8, "CID");
+            }
         }
         for e in &b.cmass1s {
             let l = label("CMASS1", e.eid);

@@ -636,6 +636,99 @@ impl<'a> Builder<'a> {
         }
     }
 
+    /// CBUSH: six springs K1..K6 of its PBUSH along the element axes, at the point S of the way
+    /// from GA to GB, rigidly tied to both grids (or to GA and the ground).
+    fn bushes(&mut self) {
+        let b = &self.deck.bulk;
+        for e in &b.cbushs {
+            let label = format!("CBUSH {}", e.eid);
+            let pid = e.pid.unwrap_or(e.eid);
+            let Some(p) = b.pbushs.iter().find(|p| p.pid == pid) else {
+                continue; // reported by the model's reference check
+            };
+            if e.ocid >= 0 || e.s1.is_some() || e.s2.is_some() || e.s3.is_some() {
+                self.err(
+                    e.loc,
+                    label,
+                    "spring offsets in OCID (S1, S2, S3) are not supported yet",
+                );
+                continue;
+            }
+            let Some(ga) = self.model.grid(e.ga) else {
+                continue;
+            };
+            let gb = match e.gb {
+                Some(g) => match self.model.grid(g) {
+                    Some(x) => Some(x),
+                    None => continue,
+                },
+                None => None,
+            };
+            let xb = gb.map_or(ga.x, |g| g.x);
+            let d = sub(xb, ga.x);
+            let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            // The element axes: those of CID, or x along GA → GB with y from the orientation.
+            let frame: [[f64; 3]; 3] = match e.cid {
+                Some(c) if c >= 0 => {
+                    let axes = if c == 0 {
+                        aeroflutter_model::CoordSys::basic().axes
+                    } else {
+                        match self.model.coords.get(&c) {
+                            Some(cs) => cs.axes_at(ga.x),
+                            None => continue,
+                        }
+                    };
+                    axes
+                }
+                _ => {
+                    let v = match &e.orientation {
+                        Orientation::Vector(v) => Some(vector_to_basic(*v, &ga.cd_axes)),
+                        Orientation::Grid(g0) => self.model.grid(*g0).map(|g| sub(g.x, ga.x)),
+                        Orientation::Default => None,
+                    };
+                    match (v, length > 0.0) {
+                        (Some(v), true) => match beam_frame(ga.x, xb, v) {
+                            Some((_, f)) => f,
+                            None => {
+                                self.err(
+                                    e.loc,
+                                    label,
+                                    "the orientation vector is parallel to GA → GB",
+                                );
+                                continue;
+                            }
+                        },
+                        _ => {
+                            self.err(e.loc, label, "without CID the element axes need GA ≠ GB and an orientation vector (X1–X3 or GO)");
+                            continue;
+                        }
+                    }
+                }
+            };
+            let point = [
+                ga.x[0] + e.s * d[0],
+                ga.x[1] + e.s * d[1],
+                ga.x[2] + e.s * d[2],
+            ];
+            let mut kl = Dense::zeros(if gb.is_some() { 12 } else { 6 });
+            for (i, &ki) in p.k.iter().enumerate() {
+                kl.add(i, i, ki);
+                if gb.is_some() {
+                    kl.add(6 + i, 6 + i, ki);
+                    kl.add(i, 6 + i, -ki);
+                    kl.add(6 + i, i, -ki);
+                }
+            }
+            let ends: Vec<&aeroflutter_model::GridPoint> = std::iter::once(ga).chain(gb).collect();
+            let cds: Vec<&[[f64; 3]; 3]> = ends.iter().map(|g| &g.cd_axes).collect();
+            let offs: Vec<[f64; 3]> = ends.iter().map(|g| sub(point, g.x)).collect();
+            let grids: Vec<i32> = ends.iter().map(|g| g.id).collect();
+            let a = crate::elements::element_transform(&frame, &cds, &offs);
+            let k = kl.congruence(&a);
+            self.scatter(&grids, &k, false);
+        }
+    }
+
     fn scalars(&mut self) {
         let b = &self.deck.bulk;
         let pelas: HashMap<i32, f64> = b
@@ -1254,6 +1347,7 @@ impl System {
         b.bars();
         b.rods();
         b.scalars();
+        b.bushes();
         b.shells();
         b.concentrated_masses();
         errors.append(&mut b.errors);

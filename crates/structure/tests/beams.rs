@@ -71,7 +71,7 @@ fn spring_mass_and_rigid_link() {
 fn unsupported_structure_is_refused_by_name() {
     let d = read_str(
         "t.bdf",
-        "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1,,0.,0.,0.\nCBUSH,1,2,1\n",
+        "SOL 103\nCEND\nMETHOD = 1\nBEGIN BULK\nEIGRL,1,,,3\nGRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCELAS3,1,2,1,2\n",
         None,
     );
     let (model, _) = aeroflutter_model::build(&d);
@@ -79,7 +79,7 @@ fn unsupported_structure_is_refused_by_name() {
     let e = aeroflutter_structure::normal_modes(&d, &model.unwrap(), &sub.requests).unwrap_err();
     assert!(
         e[0].to_string()
-            .contains("CBUSH is not supported by the normal-modes solution yet"),
+            .contains("CELAS3 is not supported by the normal-modes solution yet"),
         "{e:?}"
     );
 }
@@ -306,4 +306,19 @@ MPC,7,2,3,1.,1,3,-2.\nMPCADD,5,7\nENDDATA\n";
     let f = modes(deck);
     let want = (1000.0f64 / 5.0).sqrt() / (2.0 * std::f64::consts::PI);
     assert!((f[0] / want - 1.0).abs() < 1e-10, "{f:?} vs {want}");
+}
+
+#[test]
+fn cbush_springs_in_element_and_cid_axes() {
+    // A 1 kg CONM2 on grid 2, held by a CBUSH to grid 1 (clamped) with K3 = 1000 in the element
+    // axes (x along 1 → 2, y from X = (0, 1, 0)): ω² = 1000; and by a grounded CBUSH in CID 0 with
+    // K2 = 400 in y: ω² = 400.
+    let deck = "SOL 103\nCEND\nMETHOD = 1\nSPC = 1\nBEGIN BULK\nEIGRL,1,,,2\n\
+GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.,,1456\nSPC1,1,123456,1\nCONM2,20,2,,1.\n\
+CBUSH,10,5,1,2,0.,1.,0.\nPBUSH,5,K,1.+9,,1000.,1.,1.,1.\n\
+CBUSH,11,6,2,,,,,0\nPBUSH,6,K,,400.\nENDDATA\n";
+    let f = modes(deck);
+    let w = |k: f64| k.sqrt() / (2.0 * std::f64::consts::PI);
+    assert!((f[0] / w(400.0) - 1.0).abs() < 1e-9, "{f:?}");
+    assert!((f[1] / w(1000.0) - 1.0).abs() < 1e-9, "{f:?}");
 }

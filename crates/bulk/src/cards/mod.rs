@@ -132,6 +132,8 @@ bulk_data! {
     mat1s: Mat1,
     mat2s: Mat2,
     mat8s: Mat8,
+    cbushs: Cbush,
+    pbushs: Pbush,
     celas1s: Celas1,
     celas2s: Celas2,
     pelass: Pelas,

@@ -1383,3 +1383,93 @@ mod tests {
         assert_eq!((p.stations[1].x_xb, p.stations[1].a), (1.0, 1.0));
     }
 }
+
+card! {
+    /// CBUSH: generalized spring (and damper) between two grids, or from one grid to ground.
+    Cbush = "CBUSH" {
+        1 eid: Id, 2 pid: OptId, 3 ga: Id, 4 gb: OptId,
+        5 orientation: Orient,
+        8 cid: OptInt,
+        9 s: Real = 0.5, 10 ocid: Int = -1, 11 s1: OptReal, 12 s2: OptReal, 13 s3: OptReal,
+    }
+    check(card, raw, warn) {
+        if card.gb == Some(card.ga) {
+            return Err(raw.field_error(4, "GB", "GB must differ from GA (leave it blank to ground the spring)"));
+        }
+        if !(0.0..=1.0).contains(&card.s) {
+            return Err(raw.field_error(9, "S", "S must lie between 0.0 and 1.0"));
+        }
+        if card.cid.is_some_and(|c| c < -1) {
+            return Err(raw.field_error(8, "CID", "expected -1, 0 or a coordinate system ID"));
+        }
+        Ok(())
+    }
+}
+
+/// PBUSH: the stiffnesses K1..K6 of a CBUSH (the B, GE and RCV lines are read past).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pbush {
+    pub pid: i32,
+    pub k: [f64; 6],
+    /// The lines after the first, kept for writing back: (keyword, six values).
+    pub lines: Vec<(String, [Option<f64>; 6])>,
+}
+
+impl Card for Pbush {
+    const NAME: &'static str = "PBUSH";
+    fn from_raw(c: &RawCard, _: &mut Vec<Diagnostic>) -> Result<Self, Vec<Diagnostic>> {
+        let go = || -> Result<Self, Diagnostic> {
+            let pid = crate::spec::Id::read(c, 1, "PID", None)?;
+            let mut k = [0.0; 6];
+            let mut lines = Vec::new();
+            // Lines of a keyword (field 3, or field 2 of the first line) and six values.
+            let last = c.last_nonblank();
+            let mut start = 2;
+            while start <= last {
+                let kw = c.text(start).to_ascii_uppercase();
+                if kw.is_empty() {
+                    start += 8;
+                    continue;
+                }
+                let mut vals = [None; 6];
+                for (i, v) in vals.iter_mut().enumerate() {
+                    *v = c.opt_real(start + 1 + i, "value")?;
+                }
+                match kw.as_str() {
+                    "K" => {
+                        for i in 0..6 {
+                            k[i] = vals[i].unwrap_or(0.0);
+                        }
+                    }
+                    "B" | "GE" | "RCV" | "M" => {}
+                    other => {
+                        return Err(c.field_error(
+                            start,
+                            "keyword",
+                            format!("expected K, B, GE or RCV, found '{other}'"),
+                        ));
+                    }
+                }
+                lines.push((kw, vals));
+                // The next keyword sits in field 3 of the next line (slot 8l + 2).
+                start = 8 * ((start - 2) / 8 + 1) + 2;
+            }
+            Ok(Pbush { pid, k, lines })
+        };
+        go().map_err(|e| vec![e])
+    }
+    fn to_values(&self) -> Vec<Value> {
+        let mut out = vec![Value::Int(self.pid.into())];
+        for (n, (kw, vals)) in self.lines.iter().enumerate() {
+            while out.len() < 8 * n + 1 {
+                out.push(Value::Blank);
+            }
+            out.push(Value::Char(kw.clone()));
+            out.extend(vals.iter().map(|v| v.map_or(Value::Blank, Value::Real)));
+            if n + 1 < self.lines.len() {
+                out.push(Value::Blank);
+            }
+        }
+        out
+    }
+}
