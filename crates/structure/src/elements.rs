@@ -83,6 +83,22 @@ pub fn grid_to_point(cd_axes: &[Vec3; 3], w: Vec3) -> [[f64; 6]; 6] {
     t
 }
 
+/// The CD components (u, θ) of a grid at offset `r` (basic) from a point whose rigid motion is
+/// (u, θ) in basic: u_g = C (u + θ × r), θ_g = C θ, C the CD axes as rows.
+pub fn rigid_motion_at(cd_axes: &[Vec3; 3], r: Vec3) -> [[f64; 6]; 6] {
+    const BASIC: [Vec3; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    let t = grid_to_point(&BASIC, r);
+    let mut out = [[0.0; 6]; 6];
+    for blk in 0..2 {
+        for i in 0..3 {
+            for j in 0..6 {
+                out[blk * 3 + i][j] = (0..3).map(|k| cd_axes[i][k] * t[blk * 3 + k][j]).sum();
+            }
+        }
+    }
+    out
+}
+
 /// Section and material data of a line element.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BeamSection {

@@ -244,10 +244,9 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
     let (ea, ec) = (tying(0.0, -1.0, true), tying(0.0, 1.0, true));
     let (eb, ed) = (tying(-1.0, 0.0, false), tying(1.0, 0.0, false));
     let shear_h = s.shear_or_stiff();
-    let shear_centre = {
-        let (nx, ny) = derivatives(xy, 0.0, 0.0)?;
-        membrane_b::<24>(&nx, &ny)
-    };
+    // Shape-function derivatives at the centre: the membrane's in-plane shear and the drilling tie.
+    let (cx, cy) = derivatives(xy, 0.0, 0.0)?;
+    let shear_centre = membrane_b::<24>(&cx, &cy);
     for &gx in &[-GAUSS, GAUSS] {
         for &gy in &[-GAUSS, GAUSS] {
             let (_, dxi, deta, j) = jacobian(xy, gx, gy);
@@ -307,19 +306,7 @@ pub fn quad4_stiffness(xy: &[[f64; 2]; 4], s: &ShellSection) -> Option<(Dense, f
     }
     // Drilling, with a small penalty.
     if s.drill_et > 0.0 {
-        let (_, dxi, deta, j) = jacobian(xy, 0.0, 0.0);
-        let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-        let inv = [
-            [j[1][1] / det, -j[0][1] / det],
-            [-j[1][0] / det, j[0][0] / det],
-        ];
-        let nx: Vec<f64> = (0..4)
-            .map(|m| inv[0][0] * dxi[m] + inv[0][1] * deta[m])
-            .collect();
-        let ny: Vec<f64> = (0..4)
-            .map(|m| inv[1][0] * dxi[m] + inv[1][1] * deta[m])
-            .collect();
-        add_drilling(&mut k, &nx, &ny, 1e-6 * s.drill_et * area);
+        add_drilling(&mut k, &cx, &cy, 1e-6 * s.drill_et * area);
     }
     Some((k, area))
 }

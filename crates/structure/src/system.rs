@@ -1017,18 +1017,7 @@ fn rigid_equations(deck: &Deck, model: &Model, errors: &mut Vec<Diagnostic>) -> 
     // A rigid body with motion q (basic u, θ at point p): the CD components of grid `g` are P q.
     let rows_at = |g: i32, p: [f64; 3]| -> Option<[[f64; 6]; 6]> {
         let gr = model.grid(g)?;
-        // u_g,basic = u + θ × (x_g − p) = T(r) q, with r = x_g − p; then u_cd = C u_basic.
-        let t = grid_to_point(&aeroflutter_model::CoordSys::basic().axes, sub(gr.x, p));
-        let c = &gr.cd_axes;
-        let mut out = [[0.0; 6]; 6];
-        for blk in 0..2 {
-            for i in 0..3 {
-                for j in 0..6 {
-                    out[blk * 3 + i][j] = (0..3).map(|k| c[i][k] * t[blk * 3 + k][j]).sum();
-                }
-            }
-        }
-        Some(out)
+        Some(crate::elements::rigid_motion_at(&gr.cd_axes, sub(gr.x, p)))
     };
     for e in &b.rbe2s {
         let Some(gn) = model.grid(e.gn) else { continue };

@@ -2,6 +2,7 @@
 //! reference point, its centres of gravity and its inertia, as Nastran's GPWG prints them.
 
 use crate::System;
+use aeroflutter_model::coord::sub;
 use aeroflutter_model::Model;
 use serde::Serialize;
 
@@ -45,26 +46,8 @@ pub fn grid_point_weight(
     let mut d = vec![[0.0f64; 6]; system.grid_ids.len() * 6];
     for (gi, id) in system.grid_ids.iter().enumerate() {
         let g = model.grid(*id)?;
-        let r = [g.x[0] - x0[0], g.x[1] - x0[1], g.x[2] - x0[2]];
-        let mut ub = [[0.0f64; 6]; 6];
-        for k in 0..3 {
-            ub[k][k] = 1.0;
-            ub[3 + k][3 + k] = 1.0;
-        }
-        ub[0][4] = r[2];
-        ub[0][5] = -r[1];
-        ub[1][3] = -r[2];
-        ub[1][5] = r[0];
-        ub[2][3] = r[1];
-        ub[2][4] = -r[0];
-        for blk in 0..2 {
-            for i in 0..3 {
-                for c in 0..6 {
-                    d[gi * 6 + blk * 3 + i][c] =
-                        (0..3).map(|k| g.cd_axes[i][k] * ub[blk * 3 + k][c]).sum();
-                }
-            }
-        }
+        let rows = crate::elements::rigid_motion_at(&g.cd_axes, sub(g.x, x0));
+        d[gi * 6..gi * 6 + 6].copy_from_slice(&rows);
     }
     let mut mo = [[0.0f64; 6]; 6];
     let w = 1.0 / system.wtmass;
